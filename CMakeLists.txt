@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.18)
+project(tether VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Bumped whenever a type a plugin sees changes layout; plugins of another ABI are refused.
+set(TETHER_ABI_VERSION 1)
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(TETHER_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/tether)
+set(TETHER_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/tether)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(TETHER_SHARED_DATA ${CMAKE_SOURCE_DIR}/../shared/data)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui tracking video)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/TetherPlugin.cmake)
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+if(EXISTS ${CMAKE_SOURCE_DIR}/hardware/CMakeLists.txt)
+  add_subdirectory(hardware)
+endif()
+
+install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tether/graphs)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+
+# The CLI is assembled last, from the commands every folder contributed.
+get_property(cli_sources GLOBAL PROPERTY TETHER_CLI_SOURCES)
+get_property(cli_libs GLOBAL PROPERTY TETHER_CLI_LIBRARIES)
+add_executable(tether_cli ${cli_sources})
+set_target_properties(tether_cli PROPERTIES OUTPUT_NAME tether)
+target_include_directories(tether_cli PRIVATE ${PROJECT_SOURCE_DIR}/framework/tools)
+target_link_libraries(tether_cli PRIVATE tether::tether CLI11::CLI11 spdlog::spdlog fmt::fmt
+  nlohmann_json::nlohmann_json ${cli_libs})
+install(TARGETS tether_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

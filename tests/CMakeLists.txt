@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# tether_add_test(NAME SOURCES ... [LIBRARIES ...] [LABELS ...])
+# A GoogleTest executable whose cases are each registered with CTest. Tests find the shared
+# data folder through TETHER_SHARED_DATA and the built plugins through TETHER_PLUGIN_PATH.
+function(tether_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE tether::tether GTest::gtest GTest::gtest_main ${T_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE
+    TETHER_SHARED_DATA="${TETHER_SHARED_DATA}"
+    TETHER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TETHER_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    TETHER_PLUGIN_DIR="${TETHER_PLUGIN_OUTPUT_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(NOT T_LABELS)
+    set(T_LABELS quick)
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "TETHER_PLUGIN_PATH=${TETHER_PLUGIN_OUTPUT_DIR}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB groups LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${groups})
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
