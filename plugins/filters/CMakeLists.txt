@@ -1,0 +1,4 @@
+# Constant-velocity Kalman model: the math, shared with `tether fit kalman` and benchmarks.
+add_library(tether_kalman_model STATIC kalman_cv_model.cpp)
+target_include_directories(tether_kalman_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tether_kalman_model PUBLIC Eigen3::Eigen yaml-cpp)
