@@ -1,0 +1,4 @@
+# Frame sources: cameras and video files (video_source), OTB image sequences (otb_source).
+add_library(tether_otb STATIC otb_sequence.cpp)
+target_include_directories(tether_otb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tether_otb PUBLIC opencv_core opencv_imgcodecs)
