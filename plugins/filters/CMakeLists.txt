@@ -2,3 +2,5 @@
 add_library(tether_kalman_model STATIC kalman_cv_model.cpp)
 target_include_directories(tether_kalman_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tether_kalman_model PUBLIC Eigen3::Eigen yaml-cpp)
+
+tether_add_plugin(tether_kalman_cv SOURCES kalman_cv.cpp LIBRARIES tether_kalman_model)

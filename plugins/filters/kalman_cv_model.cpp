@@ -167,10 +167,8 @@ void KalmanCv::predict(double T) {
                                 std::to_string(T));
   const Eigen::Matrix4d A = model_.A(T);
   x_ = A * x_;  // eq. 7
-  if (gain_ == Gain::Full)
-    P_ = A * P_ * A.transpose() + model_.Q(T);
-  else
-    P_ = steady_for(T).P_prior;
+  // P is propagated in both gain modes, so that it stays honest through missed detections.
+  P_ = A * P_ * A.transpose() + model_.Q(T);
   last_T_ = T;
 }
 
@@ -185,17 +183,13 @@ Innovation KalmanCv::innovation(const Eigen::Vector2d& z) const {
 Innovation KalmanCv::update(const Eigen::Vector2d& z) {
   const Eigen::Matrix<double, 2, 4> C = model_.C();
   Innovation inn = innovation(z);
-  Eigen::Matrix<double, 4, 2> K;
-  if (gain_ == Gain::SteadyState && last_T_ > 0) {
-    const SteadyState& ss = steady_for(last_T_);
-    K = ss.K;
-    P_ = ss.P_post;
-  } else {
-    K = P_ * C.transpose() * inn.S.inverse();
-    // Joseph form keeps P symmetric and positive under rounding.
-    const Eigen::Matrix4d IKC = Eigen::Matrix4d::Identity() - K * C;
-    P_ = IKC * P_ * IKC.transpose() + K * model_.R * K.transpose();
-  }
+  const Eigen::Matrix<double, 4, 2> K = gain_ == Gain::SteadyState && last_T_ > 0
+                                             ? steady_for(last_T_).K
+                                             : Eigen::Matrix<double, 4, 2>(
+                                                   P_ * C.transpose() * inn.S.inverse());
+  // Joseph form: valid for any gain (the steady one included) and keeps P symmetric.
+  const Eigen::Matrix4d IKC = Eigen::Matrix4d::Identity() - K * C;
+  P_ = IKC * P_ * IKC.transpose() + K * model_.R * K.transpose();
   x_ = x_ + K * inn.nu;  // eq. 8
   return inn;
 }

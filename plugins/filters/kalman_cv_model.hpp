@@ -56,11 +56,13 @@ class KalmanCv {
   bool initialized() const { return initialized_; }
   void reset() { initialized_ = false; }
 
-  /// xi_{k/k-1} = A xi_{k-1/k-1} (eq. 7); P = A P A^T + Q (full gain). T in seconds, > 0.
+  /// xi_{k/k-1} = A xi_{k-1/k-1} (eq. 7); P = A P A^T + Q. T in seconds, > 0.
   void predict(double T);
   /// Innovation of z against the current prediction, without changing the state (gating).
   Innovation innovation(const Eigen::Vector2d& z) const;
-  /// xi_{k/k} = xi_{k/k-1} + K (eta_k - C xi_{k/k-1}) (eq. 8); returns the innovation used.
+  /// xi_{k/k} = xi_{k/k-1} + K (eta_k - C xi_{k/k-1}) (eq. 8), K = P C^T S^-1 (Full) or the
+  /// steady-state gain of the last period (SteadyState); P by the Joseph form. Returns the
+  /// innovation used.
   Innovation update(const Eigen::Vector2d& z);
 
   const Eigen::Vector4d& x() const { return x_; }

@@ -1,0 +1,171 @@
+// kalman_cv: smooths the face centre with the paper's constant-velocity Kalman filter
+// (eq. 5-8) and predicts the next search window, which a delayed edge feeds back to the
+// detector. Missed detections coast on the prediction; after `max_misses` the target is lost
+// and the window covers the whole frame.
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include "kalman_cv_model.hpp"
+
+namespace tether::filters {
+
+class KalmanCvNode : public Node {
+ public:
+  void declare(Spec& s) override {
+    s.doc("Constant-velocity Kalman filter on the target centre (colour paper eq. 5-8); "
+          "predicts the search window fed back to the detector.");
+    meas_ = s.input<Target>("measurement", "detected target (present=false: missed)");
+    target_ = s.output<Target>("target", "filtered target; present while tracked or coasting");
+    estimate_ = s.output<StateEstimate>("estimate", "state [X, Xdot, Y, Ydot] and P");
+    window_ = s.output<Window>("window", "predicted search window for the next frame");
+    s.param("q", std::vector<double>{2000.0, 2000.0},
+            "white-acceleration spectral density per axis [qx, qy], (px/s^2)^2*s")
+        .min(0);
+    s.param("r", std::vector<double>{9.0, 9.0}, "measurement variance per axis [rx, ry], px^2")
+        .min(1e-9);
+    s.param("model_file", "", "YAML model (model/q/r, from `tether fit kalman`); overrides q, r");
+    s.param("gain", "full", "full: gain from the propagated P; steady_state: the off-line "
+                            "gain of the paper, per frame period")
+        .choices({"full", "steady_state"});
+    s.param("window_scale", 2.0, "search window = person box times this factor").range(1, 20);
+    s.param("window_sigma", 3.0, "plus this many predicted position sigmas on each side")
+        .range(0, 20);
+    s.param("min_window", 24.0, "smallest window side, px").range(1, 1e5);
+    s.param("max_misses", 5, "consecutive misses before the target is lost").range(0, 10000);
+    s.param("gate", 0.0, "reject measurements whose innovation NIS exceeds this (chi-square, "
+                         "2 dof; 13.8 = 99.9%); 0: off").min(0);
+    s.param("initial_velocity_std", 100.0, "velocity std at track start, px/s").min(0);
+    s.param("default_period", 1.0 / 30, "period used when stamps do not advance, s")
+        .range(1e-6, 10);
+    s.param("max_period", 2.0, "a gap longer than this restarts the track, s").range(1e-6, 1e6);
+  }
+
+  void start(const Params& p) override {
+    KalmanCvModel m;
+    const std::string file = p.get<std::string>("model_file");
+    if (!file.empty()) {
+      m = KalmanCvModel::load_yaml(file);
+    } else {
+      const auto q = p.get<std::vector<double>>("q"), r = p.get<std::vector<double>>("r");
+      if (q.size() != 2) throw std::invalid_argument("param 'q' needs two values [qx, qy]");
+      if (r.size() != 2) throw std::invalid_argument("param 'r' needs two values [rx, ry]");
+      m.q = {q[0], q[1]};
+      m.R = Eigen::Vector2d(r[0], r[1]).asDiagonal();
+    }
+    kf_.emplace(m, p.get<std::string>("gain") == "steady_state" ? KalmanCv::Gain::SteadyState
+                                                                 : KalmanCv::Gain::Full);
+    window_scale_ = p.get<double>("window_scale");
+    window_sigma_ = p.get<double>("window_sigma");
+    min_window_ = p.get<double>("min_window");
+    max_misses_ = p.get<int>("max_misses");
+    gate_ = p.get<double>("gate");
+    v0_var_ = std::pow(p.get<double>("initial_velocity_std"), 2);
+    default_T_ = p.get<double>("default_period");
+    max_T_ = p.get<double>("max_period");
+    misses_ = 0;
+    last_stamp_.reset();
+  }
+
+  void process(Context& ctx) override {
+    auto z = ctx.get(meas_);
+    const int64_t stamp = ctx.stamp_ns();
+    double T = default_T_;
+    if (last_stamp_ && stamp > *last_stamp_) T = (stamp - *last_stamp_) * 1e-9;
+    last_stamp_ = stamp;
+    if (T > max_T_) kf_->reset();
+
+    bool used = false;
+    if (kf_->initialized()) {
+      kf_->predict(T);
+      period_ = T;
+      if (z->present) {
+        const Eigen::Vector2d eta(z->center.x, z->center.y);
+        if (gate_ <= 0 || kf_->innovation(eta).nis() <= gate_) {
+          kf_->update(eta);
+          used = true;
+        }
+      }
+    } else if (z->present) {
+      kf_->initialize({z->center.x, z->center.y}, v0_var_);
+      period_ = default_T_;
+      used = true;
+    }
+    if (used) {
+      misses_ = 0;
+      box_ = z->box;
+      offset_ = {z->box.x + z->box.width / 2 - z->center.x,
+                 z->box.y + z->box.height / 2 - z->center.y};
+      area_ = z->area;
+      confidence_ = z->confidence;
+    } else if (kf_->initialized() && ++misses_ > max_misses_) {
+      kf_->reset();
+    }
+
+    Target out;
+    out.truth = z->truth;
+    out.has_truth = z->has_truth;
+    out.id = z->id;
+    out.depth_m = used ? z->depth_m : 0;
+    Window w;
+    w.full_frame = true;
+    if (kf_->initialized()) {
+      out.present = true;
+      const Eigen::Vector2d c = kf_->position();
+      out.center = {c(0), c(1)};
+      out.area = area_;
+      out.confidence = used ? confidence_ : 0;
+      out.box = {c(0) + offset_.x - box_.width / 2, c(1) + offset_.y - box_.height / 2,
+                 box_.width, box_.height};
+      w = predicted_window();
+
+      StateEstimate e;
+      e.x = kf_->x();
+      e.P = kf_->P();
+      e.labels = {"X", "Xdot", "Y", "Ydot"};
+      e.predicted_only = !used;
+      ctx.send(estimate_, std::move(e));
+    }
+    ctx.send(target_, std::move(out));
+    ctx.send(window_, std::move(w));
+  }
+
+ private:
+  // Where the person should be next frame: the box moved to the predicted centre, enlarged by
+  // window_scale plus window_sigma predicted standard deviations (grows while coasting).
+  Window predicted_window() const {
+    KalmanCv next = *kf_;
+    next.predict(period_);
+    const Eigen::Vector2d c = next.position();
+    const double sx = std::sqrt(std::max(0.0, next.P()(0, 0)));
+    const double sy = std::sqrt(std::max(0.0, next.P()(2, 2)));
+    double bw = box_.width, bh = box_.height;
+    if (bw <= 0 || bh <= 0) bw = bh = std::sqrt(std::max(area_, 1.0));
+    const double w = std::max(min_window_, bw * window_scale_ + 2 * window_sigma_ * sx);
+    const double h = std::max(min_window_, bh * window_scale_ + 2 * window_sigma_ * sy);
+    Window win;
+    win.box = {c(0) + offset_.x - w / 2, c(1) + offset_.y - h / 2, w, h};
+    return win;
+  }
+
+  Input<Target> meas_;
+  Output<Target> target_;
+  Output<StateEstimate> estimate_;
+  Output<Window> window_;
+  std::optional<KalmanCv> kf_;
+  double window_scale_ = 2, window_sigma_ = 3, min_window_ = 24, gate_ = 0, v0_var_ = 1e4;
+  double default_T_ = 1.0 / 30, max_T_ = 2, period_ = 1.0 / 30;
+  int max_misses_ = 5, misses_ = 0;
+  std::optional<int64_t> last_stamp_;
+  cv::Rect2d box_;
+  cv::Point2d offset_;
+  double area_ = 0, confidence_ = 0;
+};
+
+}  // namespace tether::filters
+
+TETHER_PLUGIN(tether::filters::KalmanCvNode, "kalman_cv")
