@@ -1,0 +1,55 @@
+// target_csv_writer: one CSV row per Target (detector or filter output), for plots and
+// evaluation outside tether.
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "output_path.hpp"
+
+namespace tether::sinks {
+
+class TargetCsvWriter : public Node {
+ public:
+  void declare(Spec& s) override {
+    s.doc("Writes each Target as a CSV row: frame, stamp, present, centre, area, box, truth.");
+    in_ = s.input<Target>("target", "target to record");
+    s.param("path", "", "CSV file").required();
+  }
+
+  void start(const Params& p) override {
+    path_ = p.get<std::string>("path");
+    check_writable(path_, "target CSV");
+    out_.open(path_, std::ios::trunc);
+    if (!out_) throw std::runtime_error("cannot open target CSV '" + path_ + "' for writing");
+    out_ << "frame,stamp_s,present,cx,cy,area,box_x,box_y,box_w,box_h,confidence,"
+            "has_truth,truth_x,truth_y,truth_w,truth_h\n";
+    frame_ = 0;
+  }
+
+  void process(Context& ctx) override {
+    auto t = ctx.get(in_);
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "%lld,%.6f,%d,%.3f,%.3f,%.1f,%.3f,%.3f,%.3f,%.3f,%.4f,%d,%.3f,%.3f,%.3f,%.3f\n",
+                  ++frame_, ctx.stamp_ns() * 1e-9, t->present ? 1 : 0, t->center.x, t->center.y,
+                  t->area, t->box.x, t->box.y, t->box.width, t->box.height, t->confidence,
+                  t->has_truth ? 1 : 0, t->truth.x, t->truth.y, t->truth.width,
+                  t->truth.height);
+    out_ << row;
+    if (!out_) throw std::runtime_error("write to target CSV '" + path_ + "' failed (disk full?)");
+  }
+
+  void stop() override { out_.close(); }
+
+ private:
+  Input<Target> in_;
+  std::string path_;
+  std::ofstream out_;
+  long long frame_ = 0;
+};
+
+}  // namespace tether::sinks
+
+TETHER_PLUGIN(tether::sinks::TargetCsvWriter, "target_csv_writer")
