@@ -9,7 +9,7 @@ add_library(tether SHARED
   core/graph_builder.cpp
   core/graph_dot.cpp
   core/edge_queue.cpp
-  core/input_sync.cpp
+  core/node_runner.cpp
   core/run_stats.cpp
   core/trace_writer.cpp
   core/deterministic_scheduler.cpp

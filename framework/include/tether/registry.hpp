@@ -7,6 +7,8 @@
 
 #include "tether/node.hpp"
 
+extern "C" struct tether_plugin_record;
+
 namespace tether {
 
 struct PluginInfo {
@@ -41,7 +43,7 @@ class PluginRegistry {
   const std::vector<LoadError>& errors() const { return errors_; }
 
   // Called by TETHER_PLUGIN through tether_register_plugin.
-  void add(const struct ::tether_plugin_record* record);
+  void add(const ::tether_plugin_record* record);
 
  private:
   std::vector<PluginInfo> plugins_;

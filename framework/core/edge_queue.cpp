@@ -1,0 +1,94 @@
+#include "edge_queue.hpp"
+
+namespace tether::detail {
+
+EdgeQueue::EdgeQueue(QueuePolicy policy, size_t depth, bool bounded)
+    : cap_(policy == QueuePolicy::KeepLatest ? 1 : depth), policy_(policy), bounded_(bounded) {
+  // Unbounded queues are lossless whatever the policy, except keep-latest, which is a value.
+  if (!bounded_ && policy_ != QueuePolicy::KeepLatest) cap_ = 16;
+  ring_.resize(cap_);
+}
+
+void EdgeQueue::grow() {
+  std::vector<Packet> bigger(ring_.size() * 2);
+  for (size_t i = 0; i < count_; ++i) bigger[i] = std::move(ring_[(head_ + i) % ring_.size()]);
+  ring_.swap(bigger);
+  head_ = 0;
+  cap_ = ring_.size();
+}
+
+void EdgeQueue::push(Packet p, const std::atomic<bool>& abort) {
+  for (;;) {
+    uint32_t seen = space_.epoch();
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (count_ == cap_) {
+        if (policy_ == QueuePolicy::KeepLatest || (bounded_ && policy_ == QueuePolicy::DropOldest)) {
+          ring_[head_] = Packet();
+          head_ = (head_ + 1) % cap_;
+          --count_;
+          dropped.fetch_add(1, std::memory_order_relaxed);
+        } else if (!bounded_) {
+          grow();
+        }
+      }
+      if (count_ < cap_) {
+        ring_[(head_ + count_) % cap_] = std::move(p);
+        ++count_;
+        if (count_ > max_depth) max_depth = count_;
+        delivered.fetch_add(1, std::memory_order_relaxed);
+        break;
+      }
+    }
+    // Block policy and full: wait for the consumer, but never past an abort.
+    if (abort.load(std::memory_order_relaxed)) return;
+    if (blocked_since.load(std::memory_order_relaxed) == 0) blocked_since.store(now_ns());
+    space_.wait(seen, 20'000, 50'000'000);
+  }
+  blocked_since.store(0, std::memory_order_relaxed);
+  if (consumer) consumer->notify();
+}
+
+void EdgeQueue::close() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    closed_ = true;
+  }
+  if (consumer) consumer->notify();
+}
+
+bool EdgeQueue::peek(Packet& out) {
+  std::lock_guard<std::mutex> lock(m_);
+  if (count_ == 0) return false;
+  out = ring_[head_];
+  return true;
+}
+
+bool EdgeQueue::pop(Packet& out) {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    if (count_ == 0) return false;
+    out = std::move(ring_[head_]);
+    head_ = (head_ + 1) % cap_;
+    --count_;
+  }
+  space_.notify();
+  return true;
+}
+
+void EdgeQueue::pop_discard(bool count_as_drop) {
+  Packet p;
+  if (pop(p) && count_as_drop) dropped.fetch_add(1, std::memory_order_relaxed);
+}
+
+bool EdgeQueue::drained() {
+  std::lock_guard<std::mutex> lock(m_);
+  return closed_ && count_ == 0;
+}
+
+size_t EdgeQueue::size() {
+  std::lock_guard<std::mutex> lock(m_);
+  return count_;
+}
+
+}  // namespace tether::detail

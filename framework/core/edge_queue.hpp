@@ -1,0 +1,50 @@
+// EdgeQueue: the queue behind one edge, with the edge's policy and depth. One producer thread
+// (the upstream node) and one consumer thread (the downstream node).
+#pragma once
+
+#include <atomic>
+#include <mutex>
+#include <vector>
+
+#include "notifier.hpp"
+#include "tether/graph.hpp"
+
+namespace tether::detail {
+
+class EdgeQueue {
+ public:
+  /// `bounded` false: lossless and unlimited (deterministic scheduler).
+  EdgeQueue(QueuePolicy policy, size_t depth, bool bounded);
+
+  /// Producer side. Block policy waits for room unless `abort` becomes true.
+  void push(Packet p, const std::atomic<bool>& abort);
+  void close();  ///< end of stream from the producer
+  void wake_producer() { space_.notify(); }
+
+  /// Consumer side.
+  bool peek(Packet& out);  ///< copies the head, false when empty
+  bool pop(Packet& out);
+  void pop_discard(bool count_as_drop);
+  bool drained();  ///< closed and empty: nothing will ever arrive
+
+  size_t size();
+  size_t capacity() const { return cap_; }
+
+  Notifier* consumer = nullptr;  ///< woken on push and close
+  std::atomic<int64_t> blocked_since{0};  ///< producer waiting for room since (0: not)
+  std::atomic<uint64_t> delivered{0}, dropped{0};
+  size_t max_depth = 0;
+
+ private:
+  void grow();
+  std::mutex m_;
+  std::vector<Packet> ring_;
+  size_t head_ = 0, count_ = 0;
+  size_t cap_;
+  QueuePolicy policy_;
+  bool bounded_;
+  bool closed_ = false;
+  Notifier space_;  ///< producer waits here for room
+};
+
+}  // namespace tether::detail

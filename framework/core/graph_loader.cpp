@@ -1,0 +1,330 @@
+// Reads YAML graph files (with includes and overrides) into a GraphDesc, keeping the file,
+// line and column of every node, edge and parameter for error messages.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "tether/graph.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tether {
+
+const char* to_string(QueuePolicy p) {
+  switch (p) {
+    case QueuePolicy::Block: return "block";
+    case QueuePolicy::DropOldest: return "drop-oldest";
+    case QueuePolicy::KeepLatest: return "keep-latest";
+  }
+  return "?";
+}
+
+NodeDesc& GraphDesc::add_node(const std::string& name, const std::string& plugin) {
+  nodes.push_back(NodeDesc{name, plugin, {}, {}, "", {}});
+  return nodes.back();
+}
+
+static bool split_endpoint(const std::string& s, std::string& node, std::string& port) {
+  auto dot = s.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == s.size()) return false;
+  node = s.substr(0, dot);
+  port = s.substr(dot + 1);
+  return port.find('.') == std::string::npos;
+}
+
+EdgeDesc& GraphDesc::add_edge(const std::string& from, const std::string& to) {
+  EdgeDesc e;
+  if (!split_endpoint(from, e.from_node, e.from_port) || !split_endpoint(to, e.to_node, e.to_port))
+    throw std::invalid_argument("edge endpoints are 'node.port': got '" + from + "' -> '" + to +
+                                "'");
+  edges.push_back(e);
+  return edges.back();
+}
+
+namespace {
+
+Location at(const std::string& file, const YAML::Node& n) {
+  YAML::Mark m = n.Mark();
+  if (m.line < 0) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+std::string trim(std::string s) {
+  auto b = s.find_first_not_of(" \t");
+  auto e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+class Loader {
+ public:
+  explicit Loader(Diagnostics& d) : diags_(d) {}
+
+  void load_file(const std::string& path, const Location& included_from, GraphDesc& out) {
+    std::error_code ec;
+    fs::path canonical = fs::weakly_canonical(path, ec);
+    std::string key = ec ? path : canonical.string();
+    if (active_.count(key)) {
+      diags_.error(included_from, "include cycle: '" + path + "' includes itself (directly or " +
+                                      "through other files); remove one of the includes");
+      return;
+    }
+    if (!fs::is_regular_file(path, ec)) {
+      diags_.error(included_from, included_from.file.empty()
+                                      ? "cannot open graph file '" + path + "': no such file"
+                                      : "cannot open included graph file '" + path +
+                                            "': no such file (paths are relative to the "
+                                            "including file)");
+      return;
+    }
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(path);
+    } catch (const YAML::ParserException& e) {
+      diags_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+      return;
+    } catch (const YAML::Exception& e) {
+      diags_.error({path, 0, 0}, std::string("cannot read graph file: ") + e.what());
+      return;
+    }
+    active_.insert(key);
+    read_root(root, path, out);
+    active_.erase(key);
+  }
+
+  void read_root(const YAML::Node& root, const std::string& file, GraphDesc& out) {
+    if (root.IsNull()) return;
+    if (!root.IsMap()) {
+      diags_.error(at(file, root), "a graph file is a map with 'nodes' and 'edges' keys");
+      return;
+    }
+    static const std::vector<std::string> keys = {"include", "nodes", "edges", "defaults",
+                                                  "description"};
+    for (const auto& kv : root) {
+      auto k = kv.first.as<std::string>();
+      if (std::find(keys.begin(), keys.end(), k) == keys.end())
+        diags_.error(at(file, kv.first),
+                     "unknown top-level key '" + k + "'" + did_you_mean(k, keys) +
+                         " (allowed: include, nodes, edges, defaults, description)");
+    }
+    if (auto inc = root["include"]) {
+      std::vector<YAML::Node> items;
+      if (inc.IsScalar()) items.push_back(inc);
+      else if (inc.IsSequence()) for (const auto& i : inc) items.push_back(i);
+      else diags_.error(at(file, inc), "'include' takes a file name or a list of file names");
+      for (const auto& i : items) {
+        if (!i.IsScalar()) {
+          diags_.error(at(file, i), "an include entry is a file name");
+          continue;
+        }
+        fs::path p = i.as<std::string>();
+        if (p.is_relative()) p = fs::path(file).parent_path() / p;
+        load_file(p.string(), at(file, i), out);
+      }
+    }
+    QueuePolicy policy = QueuePolicy::Block;
+    size_t depth = 8;
+    if (auto d = root["defaults"]) {
+      if (!d.IsMap()) {
+        diags_.error(at(file, d), "'defaults' is a map, e.g. {policy: drop-oldest, depth: 4}");
+      } else {
+        for (const auto& kv : d) {
+          auto k = kv.first.as<std::string>();
+          if (k == "policy") read_policy(kv.second, file, policy);
+          else if (k == "depth") read_depth(kv.second, file, depth);
+          else diags_.error(at(file, kv.first), "unknown key '" + k + "' in defaults (allowed: "
+                                                "policy, depth)");
+        }
+      }
+    }
+    if (auto nodes = root["nodes"]) read_nodes(nodes, file, out);
+    if (auto edges = root["edges"]) read_edges(edges, file, policy, depth, out);
+  }
+
+  void read_nodes(const YAML::Node& nodes, const std::string& file, GraphDesc& out) {
+    if (!nodes.IsMap()) {
+      diags_.error(at(file, nodes), "'nodes' is a map from node name to {plugin, params}");
+      return;
+    }
+    for (const auto& kv : nodes) {
+      NodeDesc n;
+      n.name = kv.first.as<std::string>();
+      n.where = at(file, kv.first);
+      if (n.name.find('.') != std::string::npos || n.name.empty()) {
+        diags_.error(n.where, "node name '" + n.name + "' must be non-empty and contain no '.'");
+        continue;
+      }
+      const YAML::Node& body = kv.second;
+      if (!body.IsMap()) {
+        diags_.error(at(file, body), "node '" + n.name + "' needs a map: {plugin: NAME, params: {...}}");
+        continue;
+      }
+      for (const auto& f : body) {
+        auto k = f.first.as<std::string>();
+        if (k == "plugin") {
+          n.plugin = f.second.IsScalar() ? f.second.as<std::string>() : "";
+        } else if (k == "thread") {
+          n.thread = f.second.IsScalar() ? f.second.as<std::string>() : "";
+        } else if (k == "params") {
+          if (!f.second.IsMap() && !f.second.IsNull()) {
+            diags_.error(at(file, f.second), "'params' of node '" + n.name + "' is a map");
+            continue;
+          }
+          for (const auto& p : f.second) {
+            auto pname = p.first.as<std::string>();
+            n.params[pname] = p.second;
+            n.param_locations[pname] = at(file, p.first);
+          }
+        } else {
+          diags_.error(at(file, f.first), "unknown key '" + k + "' in node '" + n.name +
+                                              "' (allowed: plugin, params, thread)");
+        }
+      }
+      if (n.plugin.empty()) {
+        diags_.error(n.where, "node '" + n.name + "' has no 'plugin'; add plugin: NAME " +
+                                  "(`tether plugins` lists them)");
+        continue;
+      }
+      bool dup = false;
+      for (const auto& other : out.nodes) {
+        if (other.name == n.name) {
+          diags_.error(n.where, "node '" + n.name + "' is defined twice; first at " +
+                                    other.where.file + ":" + std::to_string(other.where.line) +
+                                    ":" + std::to_string(other.where.column));
+          dup = true;
+        }
+      }
+      if (!dup) out.nodes.push_back(std::move(n));
+    }
+  }
+
+  void read_policy(const YAML::Node& v, const std::string& file, QueuePolicy& p) {
+    std::string s = v.IsScalar() ? v.as<std::string>() : "";
+    if (s == "block") p = QueuePolicy::Block;
+    else if (s == "drop-oldest") p = QueuePolicy::DropOldest;
+    else if (s == "keep-latest") p = QueuePolicy::KeepLatest;
+    else
+      diags_.error(at(file, v), "unknown queue policy '" + s + "'" +
+                                    did_you_mean(s, {"block", "drop-oldest", "keep-latest"}) +
+                                    " (allowed: block, drop-oldest, keep-latest)");
+  }
+
+  void read_depth(const YAML::Node& v, const std::string& file, size_t& depth) {
+    long long d = 0;
+    if (!v.IsScalar() || !YAML::convert<long long>::decode(v, d) || d < 1 || d > 1000000) {
+      diags_.error(at(file, v), "queue depth must be a whole number from 1 to 1000000");
+      return;
+    }
+    depth = static_cast<size_t>(d);
+  }
+
+  void read_edges(const YAML::Node& edges, const std::string& file, QueuePolicy policy,
+                  size_t depth, GraphDesc& out) {
+    if (!edges.IsSequence()) {
+      diags_.error(at(file, edges), "'edges' is a list of 'a.out -> b.in' or {from, to}");
+      return;
+    }
+    for (const auto& e : edges) {
+      EdgeDesc d;
+      d.policy = policy;
+      d.depth = depth;
+      d.where = at(file, e);
+      std::string from, to;
+      if (e.IsScalar()) {
+        auto s = e.as<std::string>();
+        auto arrow = s.find("->");
+        if (arrow == std::string::npos) {
+          diags_.error(d.where, "edge '" + s + "' must read 'node.port -> node.port'");
+          continue;
+        }
+        from = trim(s.substr(0, arrow));
+        to = trim(s.substr(arrow + 2));
+      } else if (e.IsMap()) {
+        for (const auto& kv : e) {
+          auto k = kv.first.as<std::string>();
+          if (k == "from") from = kv.second.as<std::string>("");
+          else if (k == "to") to = kv.second.as<std::string>("");
+          else if (k == "policy") read_policy(kv.second, file, d.policy);
+          else if (k == "depth") read_depth(kv.second, file, d.depth);
+          else if (k == "delayed") {
+            bool b = false;
+            if (!YAML::convert<bool>::decode(kv.second, b))
+              diags_.error(at(file, kv.second), "'delayed' is true or false");
+            d.delayed = b;
+          } else {
+            diags_.error(at(file, kv.first), "unknown key '" + k + "' in edge (allowed: from, " +
+                                                 "to, policy, depth, delayed)");
+          }
+        }
+      } else {
+        diags_.error(d.where, "an edge is 'a.out -> b.in' or {from: a.out, to: b.in}");
+        continue;
+      }
+      if (!split_endpoint(from, d.from_node, d.from_port)) {
+        diags_.error(d.where, "edge source '" + from + "' must be 'node.port'");
+        continue;
+      }
+      if (!split_endpoint(to, d.to_node, d.to_port)) {
+        diags_.error(d.where, "edge target '" + to + "' must be 'node.port'");
+        continue;
+      }
+      if (d.policy == QueuePolicy::KeepLatest) d.depth = 1;
+      out.edges.push_back(d);
+    }
+  }
+
+ private:
+  Diagnostics& diags_;
+  std::set<std::string> active_;
+};
+
+}  // namespace
+
+GraphDesc load_graph_file(const std::string& path, Diagnostics& diags) {
+  GraphDesc g;
+  g.file = path;
+  Loader(diags).load_file(path, Location{}, g);
+  return g;
+}
+
+GraphDesc load_graph_string(const std::string& yaml, const std::string& name, Diagnostics& diags) {
+  GraphDesc g;
+  g.file = name;
+  try {
+    YAML::Node root = YAML::Load(yaml);
+    Loader(diags).read_root(root, name, g);
+  } catch (const YAML::ParserException& e) {
+    diags.error({name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+  }
+  return g;
+}
+
+void apply_override(GraphDesc& g, const std::string& assignment, Diagnostics& diags) {
+  Location where{"--set " + assignment, 0, 0};
+  auto eq = assignment.find('=');
+  auto dot = assignment.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+    diags.error(where, "an override reads node.param=value");
+    return;
+  }
+  std::string node = assignment.substr(0, dot);
+  std::string param = assignment.substr(dot + 1, eq - dot - 1);
+  std::string value = assignment.substr(eq + 1);
+  for (auto& n : g.nodes) {
+    if (n.name != node) continue;
+    try {
+      n.params[param] = YAML::Load(value);
+    } catch (const YAML::Exception&) {
+      n.params[param] = YAML::Node(value);
+    }
+    if (n.params[param].IsNull()) n.params[param] = YAML::Node(value);
+    n.param_locations[param] = where;
+    return;
+  }
+  std::vector<std::string> names;
+  for (const auto& n : g.nodes) names.push_back(n.name);
+  diags.error(where, "no node named '" + node + "' in the graph" + did_you_mean(node, names));
+}
+
+}  // namespace tether

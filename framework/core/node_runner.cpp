@@ -1,0 +1,171 @@
+#include "node_runner.hpp"
+
+#include <algorithm>
+
+namespace tether::detail {
+
+void RunShared::fail(const std::string& node, const std::string& what) {
+  {
+    std::lock_guard<std::mutex> lock(error_mutex);
+    if (error.empty()) {
+      failed_node = node;
+      error = "node '" + node + "' failed: " + what;
+    }
+  }
+  abort.store(true);
+  stopping.store(true);
+  wake_all();
+}
+
+void RunShared::wake_all() {
+  stop_wake.notify();
+  std::lock_guard<std::mutex> lock(wakers_mutex);
+  for (Notifier* w : wakers) w->notify();
+  if (abort.load())
+    for (EdgeQueue* q : queues) q->wake_producer();
+}
+
+NodeRunner::NodeRunner(GraphNode& node, RunShared& s)
+    : gn(node),
+      shared(s),
+      inputs(node.spec.inputs().size(), nullptr),
+      outputs(node.spec.outputs().size()),
+      ctx_(node.desc.name, this, node.spec.inputs().size(), node.spec.outputs().size()),
+      latest_(node.spec.inputs().size()) {
+  is_source = node.spec.is_source();
+}
+
+void NodeRunner::emit(int output, Packet p) {
+  auto& queues = outputs[output];
+  for (size_t i = 0; i + 1 < queues.size(); ++i) queues[i]->push(p, shared.abort);
+  if (!queues.empty()) queues.back()->push(std::move(p), shared.abort);
+}
+
+void NodeRunner::sleep_until(int64_t t) {
+  for (;;) {
+    uint32_t seen = shared.stop_wake.epoch();
+    int64_t left = t - now_ns();
+    if (left <= 0 || stopping()) return;
+    shared.stop_wake.wait(seen, 0, left);
+  }
+}
+
+void NodeRunner::finish() {
+  if (done) return;
+  done = true;
+  for (auto& port : outputs)
+    for (EdgeQueue* q : port) q->close();
+}
+
+void NodeRunner::run_process() {
+  int64_t t0 = now_ns();
+  busy_since.store(t0, std::memory_order_relaxed);
+  try {
+    gn.node->process(ctx_);
+  } catch (const std::exception& e) {
+    shared.fail(gn.desc.name, e.what());
+  } catch (...) {
+    shared.fail(gn.desc.name, "unknown exception");
+  }
+  int64_t t1 = now_ns();
+  busy_since.store(0, std::memory_order_relaxed);
+  durations_ns.push_back(t1 - t0);
+  if (shared.tracing && shared.trace_count.fetch_add(1, std::memory_order_relaxed) < shared.trace_limit)
+    trace.push_back({t0, t1 - t0, thread});
+  for (int p : trigger_ports_) ctx_.inputs()[p] = Packet();  // release the payloads now
+}
+
+void NodeRunner::fire_source() {
+  if (stopping()) {
+    finish();
+    return;
+  }
+  ctx_.set_stamp(now_ns());
+  run_process();
+  if (ctx_.finished()) finish();
+}
+
+NodeRunner::Inputs NodeRunner::collect() {
+  if (trigger_ports_.empty() && latest_ports_.empty()) {
+    for (size_t p = 0; p < inputs.size(); ++p) {
+      if (!inputs[p]) continue;
+      if (gn.spec.inputs()[p].mode == InputMode::Latest) latest_ports_.push_back(static_cast<int>(p));
+      else trigger_ports_.push_back(static_cast<int>(p));
+    }
+    heads_.resize(inputs.size());
+  }
+  auto& in = ctx_.inputs();
+  Packet x;
+  for (int p : latest_ports_)
+    while (inputs[p]->pop(x)) latest_[p] = std::move(x);
+
+  if (trigger_ports_.empty()) {  // optional trigger inputs left unconnected: never runs
+    return Inputs::Ended;
+  }
+  if (trigger_ports_.size() == 1) {
+    EdgeQueue* q = inputs[trigger_ports_[0]];
+    if (!q->pop(in[trigger_ports_[0]])) {
+      return q->drained() ? Inputs::Ended : Inputs::Waiting;
+    }
+    ctx_.set_stamp(in[trigger_ports_[0]].stamp_ns);
+  } else if (gn.spec.sync_policy() == SyncPolicy::Any) {
+    int best = -1;
+    bool all_drained = true;
+    for (int p : trigger_ports_) {
+      if (inputs[p]->peek(heads_[p])) {
+        all_drained = false;
+        if (best < 0 || heads_[p].stamp_ns < heads_[best].stamp_ns) best = p;
+      } else if (!inputs[p]->drained()) {
+        all_drained = false;
+      }
+    }
+    if (best < 0) {
+      return all_drained ? Inputs::Ended : Inputs::Waiting;
+    }
+    inputs[best]->pop(in[best]);
+    ctx_.set_stamp(in[best].stamp_ns);
+  } else {
+    // Exact / approximate: drop heads too old to ever match the newest head.
+    const int64_t tol = gn.spec.sync_policy() == SyncPolicy::Exact ? 0 : gn.spec.sync_tolerance_ns();
+    for (;;) {
+      int64_t tmax = INT64_MIN;
+      for (int p : trigger_ports_) {
+        if (!inputs[p]->peek(heads_[p])) {
+          // A drained input means no set can be complete again.
+          return inputs[p]->drained() ? Inputs::Ended : Inputs::Waiting;
+        }
+        tmax = std::max(tmax, heads_[p].stamp_ns);
+      }
+      bool dropped = false;
+      for (int p : trigger_ports_) {
+        if (heads_[p].stamp_ns < tmax - tol) {
+          inputs[p]->pop_discard(true);
+          dropped = true;
+        }
+      }
+      if (dropped) continue;
+      for (int p : trigger_ports_) inputs[p]->pop(in[p]);
+      ctx_.set_stamp(tmax);
+      break;
+    }
+  }
+  for (int p : latest_ports_) in[p] = latest_[p];
+  return Inputs::Ready;
+}
+
+bool NodeRunner::try_fire() {
+  if (done) return false;
+  switch (collect()) {
+    case Inputs::Ready:
+      run_process();
+      return true;
+    case Inputs::Ended:
+      finish();
+      return false;
+    case Inputs::Waiting:
+      break;
+  }
+  return false;
+}
+
+}  // namespace tether::detail

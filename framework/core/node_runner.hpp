@@ -1,0 +1,83 @@
+// NodeRunner: one node during a run: its input queues, the synchronisation of its trigger
+// inputs, its outputs, and what it measured. Both schedulers drive runners.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "edge_queue.hpp"
+#include "notifier.hpp"
+#include "tether/graph.hpp"
+#include "tether/node.hpp"
+#include "tether/runtime.hpp"
+
+namespace tether::detail {
+
+struct TraceEvent {
+  int64_t start_ns, dur_ns;
+  int thread;
+};
+
+/// State every runner of one run shares.
+struct RunShared {
+  bool deterministic = false;
+  bool tracing = false;
+  size_t trace_limit = 0;
+  int64_t spin_ns = 50'000;
+  std::atomic<bool> stopping{false};  ///< sources end; queued messages drain
+  std::atomic<bool> abort{false};     ///< everything ends now (failure, second stop request)
+  std::atomic<size_t> trace_count{0};
+  Notifier stop_wake;                 ///< wakes sources sleeping in sleep_until
+  std::mutex wakers_mutex;
+  std::vector<Notifier*> wakers;      ///< every worker's notifier, woken on stop and abort
+  std::vector<EdgeQueue*> queues;     ///< woken on abort, so that blocked producers give up
+
+  std::mutex error_mutex;
+  std::string error, failed_node;
+
+  void fail(const std::string& node, const std::string& what);
+  void wake_all();
+};
+
+class NodeRunner : public Emitter {
+ public:
+  NodeRunner(GraphNode& node, RunShared& shared);
+
+  GraphNode& gn;
+  RunShared& shared;
+  std::vector<EdgeQueue*> inputs;                ///< per input port; null when unconnected
+  std::vector<std::vector<EdgeQueue*>> outputs;  ///< per output port
+  bool is_source = false;
+  bool done = false;  ///< will never run again; outputs closed
+  int thread = 0;     ///< worker index, for traces
+
+  std::vector<int64_t> durations_ns;
+  std::vector<TraceEvent> trace;
+  std::atomic<int64_t> busy_since{0};  ///< inside process() since (0: not)
+
+  /// Non-sources: runs process() once if the inputs allow it; false when nothing to do.
+  bool try_fire();
+  /// Sources: one process() call; ends the stream on ctx.finish() or a stop request.
+  void fire_source();
+  void finish();  ///< marks done and closes every output
+
+  void emit(int output, Packet p) override;
+  bool stopping() const override { return shared.stopping.load(std::memory_order_relaxed); }
+  bool deterministic() const override { return shared.deterministic; }
+  void sleep_until(int64_t steady_ns) override;
+
+ private:
+  enum class Inputs { Ready, Waiting, Ended };
+  Inputs collect();
+  void run_process();
+
+  Context ctx_;
+  std::vector<int> trigger_ports_, latest_ports_;
+  std::vector<Packet> latest_;
+  std::vector<Packet> heads_;
+};
+
+}  // namespace tether::detail

@@ -1,0 +1,23 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "tether/runtime.hpp"
+
+namespace tether {
+
+std::string RunResult::stats_table() const {
+  std::string s = fmt::format("{:<24} {:>10} {:>10} {:>10} {:>10} {:>10}\n", "node", "messages",
+                              "mean_us", "p50_us", "p99_us", "max_us");
+  for (const auto& n : nodes)
+    s += fmt::format("{:<24} {:>10} {:>10.2f} {:>10.2f} {:>10.2f} {:>10.2f}\n", n.name,
+                     n.messages, n.mean_us, n.p50_us, n.p99_us, n.max_us);
+  s += fmt::format("\n{:<44} {:>10} {:>10} {:>10}\n", "edge", "delivered", "dropped", "max_depth");
+  for (const auto& e : edges)
+    s += fmt::format("{:<44} {:>10} {:>10} {:>10}\n", e.from + " -> " + e.to, e.delivered,
+                     e.dropped, e.max_depth);
+  s += fmt::format("\nwall time {:.3f} s\n", wall_s);
+  return s;
+}
+
+}  // namespace tether

@@ -1,0 +1,52 @@
+// Chrome trace-event JSON (chrome://tracing, Perfetto): one complete event per process() call.
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+#include "schedulers.hpp"
+
+namespace tether::detail {
+
+static std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+void write_trace(const std::string& path, const Runners& runners) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write trace file '" + path + "'");
+  int64_t t0 = INT64_MAX;
+  for (const auto& r : runners)
+    for (const auto& e : r->trace) t0 = std::min(t0, e.start_ns);
+  f << "{\"displayTimeUnit\":\"ms\",\"traceEvents\":[\n";
+  bool first = true;
+  std::set<int> threads;
+  char buf[128];
+  for (const auto& r : runners) {
+    std::string name = json_escape(r->gn.desc.name);
+    std::string cat = json_escape(r->gn.desc.plugin);
+    for (const auto& e : r->trace) {
+      snprintf(buf, sizeof buf, "\"ts\":%.3f,\"dur\":%.3f,\"pid\":1,\"tid\":%d}",
+               (e.start_ns - t0) / 1e3, e.dur_ns / 1e3, e.thread);
+      f << (first ? "" : ",\n") << "{\"name\":\"" << name << "\",\"cat\":\"" << cat
+        << "\",\"ph\":\"X\"," << buf;
+      first = false;
+      threads.insert(e.thread);
+    }
+  }
+  for (const auto& r : runners) {
+    if (!threads.count(r->thread)) continue;
+    threads.erase(r->thread);
+    f << (first ? "" : ",\n") << "{\"name\":\"thread_name\",\"ph\":\"M\",\"pid\":1,\"tid\":"
+      << r->thread << ",\"args\":{\"name\":\"" << json_escape(r->gn.desc.name) << "\"}}";
+    first = false;
+  }
+  f << "\n]}\n";
+  if (!f) throw std::runtime_error("error writing trace file '" + path + "'");
+}
+
+}  // namespace tether::detail

@@ -1,0 +1,134 @@
+// `tether bench chain`: a source, N pass-through nodes and a sink, once in one thread and once
+// with every hop between two threads. Prints a JSON line last.
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <iostream>
+
+#include "bench_nodes.hpp"
+#include "cli_command.hpp"
+#include "tether/runtime.hpp"
+
+namespace tether::cli {
+namespace {
+
+struct ChainArgs {
+  int nodes = 4;
+  int64_t messages = 200000;
+  std::string size;  // WxH: image payload
+  int64_t latency_messages = 20000;
+  int repeats = 5;
+};
+
+struct ChainRun {
+  double msgs_per_s = 0;
+  std::vector<int64_t> hops;
+};
+
+double percentile_us(std::vector<int64_t> v, double q) {
+  if (v.empty()) return 0;
+  size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k] / 1e3;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+ChainRun run_chain(const ChainArgs& a, bool threaded, int64_t messages, int in_flight) {
+  GraphDesc desc;
+  auto& src = desc.add_node("source", "bench_source");
+  src.params["messages"] = YAML::Node(messages);
+  src.params["in_flight"] = YAML::Node(in_flight);
+  if (!a.size.empty()) {
+    int w = 0, h = 0;
+    if (sscanf(a.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0) {
+      std::cerr << "error: --size takes WxH, e.g. 640x480; got '" << a.size << "'\n";
+      fail(2);
+    }
+    src.params["payload"] = YAML::Node("image");
+    src.params["width"] = YAML::Node(w);
+    src.params["height"] = YAML::Node(h);
+  }
+  std::string prev = "source";
+  for (int i = 0; i < a.nodes; ++i) {
+    std::string name = "relay" + std::to_string(i);
+    desc.add_node(name, "bench_relay");
+    desc.add_edge(prev + ".out", name + ".in").depth = 64;
+    prev = name;
+  }
+  desc.add_node("sink", "bench_sink");
+  desc.add_edge(prev + ".out", "sink.in").depth = 64;
+
+  Diagnostics d;
+  auto g = build_graph(desc, PluginRegistry::global(), d);
+  if (!g) {
+    std::cerr << d.format();
+    fail(2);
+  }
+  RunOptions o;
+  o.deterministic = !threaded;
+  o.watchdog_s = 0;
+  Runtime rt(*g);
+  RunResult r = rt.run(o);
+  if (!r.ok) {
+    std::cerr << "error: " << r.error << "\n";
+    fail(1);
+  }
+  ChainRun out;
+  auto* sink = dynamic_cast<bench::BenchSink*>(g->node("sink"));
+  out.msgs_per_s = messages / r.wall_s;
+  for (int i = 0; i < a.nodes; ++i) {
+    auto* relay = dynamic_cast<bench::BenchRelay*>(g->node("relay" + std::to_string(i)));
+    out.hops.insert(out.hops.end(), relay->hop_ns.begin(), relay->hop_ns.end());
+  }
+  out.hops.insert(out.hops.end(), sink->hop_ns.begin(), sink->hop_ns.end());
+  return out;
+}
+
+}  // namespace
+
+TETHER_CLI_COMMAND([](CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "benchmarks (medians, JSON summary last)");
+  bench->require_subcommand(1);
+  auto a = std::make_shared<ChainArgs>();
+  auto* c = bench->add_subcommand("chain", "source -> N pass-through nodes -> sink");
+  c->add_option("--nodes", a->nodes, "pass-through nodes")->capture_default_str()->check(CLI::Range(1, 256));
+  c->add_option("--messages", a->messages, "messages per run")->capture_default_str()->check(CLI::Range(int64_t{1}, int64_t{100000000}));
+  c->add_option("--size", a->size, "send WxH images (BGR) instead of empty messages");
+  c->add_option("--latency-messages", a->latency_messages,
+                "threaded latency pass: messages sent one in flight at a time")->capture_default_str();
+  c->add_option("--repeats", a->repeats, "runs per mode; medians are reported")->capture_default_str()->check(CLI::Range(1, 100));
+  c->callback([a] {
+    load_plugins();
+    std::vector<double> inline_rate, threaded_rate;
+    std::vector<int64_t> inline_hops, threaded_hops;
+    for (int k = 0; k < a->repeats; ++k) {
+      spdlog::info("bench chain: repeat {}/{}", k + 1, a->repeats);
+      ChainRun in = run_chain(*a, false, a->messages, 0);
+      inline_rate.push_back(in.msgs_per_s);
+      inline_hops.insert(inline_hops.end(), in.hops.begin(), in.hops.end());
+      ChainRun flood = run_chain(*a, true, a->messages, 0);
+      threaded_rate.push_back(flood.msgs_per_s);
+      // Latency: one message in flight, so a hop measures the hand-over, not queueing.
+      ChainRun paced = run_chain(*a, true, std::min(a->messages, a->latency_messages), 1);
+      threaded_hops.insert(threaded_hops.end(), paced.hops.begin(), paced.hops.end());
+    }
+    nlohmann::ordered_json j;
+    j["nodes"] = a->nodes;
+    j["messages"] = a->messages;
+    if (!a->size.empty()) j["size"] = a->size;
+    j["inline_msgs_per_s"] = median(inline_rate);
+    j["inline_hop_p50_us"] = percentile_us(inline_hops, 0.5);
+    j["inline_hop_p99_us"] = percentile_us(inline_hops, 0.99);
+    j["threaded_msgs_per_s"] = median(threaded_rate);
+    j["threaded_hop_p50_us"] = percentile_us(threaded_hops, 0.5);
+    j["threaded_hop_p99_us"] = percentile_us(threaded_hops, 0.99);
+    std::cout << j.dump() << std::endl;
+  });
+});
+
+}  // namespace tether::cli

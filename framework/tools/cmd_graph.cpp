@@ -1,0 +1,106 @@
+// run, check and dot: the subcommands that take a graph file.
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <iostream>
+
+#include "cli_command.hpp"
+#include "tether/graph.hpp"
+#include "tether/runtime.hpp"
+
+namespace tether::cli {
+namespace {
+
+struct GraphArgs {
+  std::string file;
+  std::vector<std::string> sets;
+};
+
+void add_graph_args(CLI::App* c, GraphArgs& a) {
+  c->add_option("graph", a.file, "graph file (YAML)")->required();
+  c->add_option("--set", a.sets, "override a parameter: node.param=value (repeatable)");
+}
+
+/// Loads, overrides and validates; prints every problem and exits 2 on any.
+std::unique_ptr<Graph> load_or_exit(const GraphArgs& a) {
+  load_plugins();
+  Diagnostics d;
+  GraphDesc desc = load_graph_file(a.file, d);
+  for (const auto& s : a.sets) apply_override(desc, s, d);
+  std::unique_ptr<Graph> g;
+  if (d.ok() || !desc.nodes.empty()) g = build_graph(desc, PluginRegistry::global(), d);
+  if (!d.ok()) {
+    std::cerr << d.format();
+    std::cerr << d.items().size() << (d.items().size() == 1 ? " error" : " errors") << " in "
+              << a.file << "\n";
+    fail(2);
+  }
+  return g;
+}
+
+}  // namespace
+
+TETHER_CLI_COMMAND([](CLI::App& app) {
+  auto args = std::make_shared<GraphArgs>();
+  auto opts = std::make_shared<RunOptions>();
+  auto stats = std::make_shared<bool>(false);
+  auto* c = app.add_subcommand("run", "validate and run a graph");
+  add_graph_args(c, *args);
+  c->add_flag("--deterministic", opts->deterministic,
+              "one thread, lossless, topological order: identical outputs for identical inputs");
+  c->add_flag("--stats", *stats, "print per-node and per-edge statistics at the end");
+  c->add_option("--trace", opts->trace_path, "write a Chrome trace-event JSON file");
+  c->add_option("--watchdog", opts->watchdog_s, "report a node stuck this many seconds (0: off)")
+      ->capture_default_str();
+  c->callback([=] {
+    auto g = load_or_exit(*args);
+    Runtime rt(*g);
+    install_signal_handlers(&rt);
+    spdlog::info("running {} ({} nodes, {} edges, {} scheduler)", args->file, g->nodes.size(),
+                 g->edges.size(), opts->deterministic ? "deterministic" : "real-time");
+    RunResult r = rt.run(*opts);
+    install_signal_handlers(nullptr);
+    if (*stats) std::cerr << r.stats_table();
+    if (!opts->trace_path.empty()) spdlog::info("trace written to {}", opts->trace_path);
+    if (!r.ok) {
+      spdlog::error("{}", r.error);
+    } else {
+      spdlog::info("{} after {:.2f} s", r.interrupted ? "stopped" : "finished", r.wall_s);
+    }
+    if (r.exit_code() != 0) fail(r.exit_code());
+  });
+});
+
+TETHER_CLI_COMMAND([](CLI::App& app) {
+  auto args = std::make_shared<GraphArgs>();
+  auto* c = app.add_subcommand("check", "validate a graph without running it");
+  add_graph_args(c, *args);
+  c->callback([=] {
+    auto g = load_or_exit(*args);
+    std::cout << args->file << ": ok (" << g->nodes.size() << " nodes, " << g->edges.size()
+              << " edges)\n";
+  });
+});
+
+TETHER_CLI_COMMAND([](CLI::App& app) {
+  auto args = std::make_shared<GraphArgs>();
+  auto out = std::make_shared<std::string>();
+  auto* c = app.add_subcommand("dot", "print a graph in Graphviz dot format");
+  add_graph_args(c, *args);
+  c->add_option("-o,--output", *out, "write to this file instead of stdout");
+  c->callback([=] {
+    auto g = load_or_exit(*args);
+    if (out->empty()) {
+      std::cout << g->to_dot();
+    } else {
+      std::ofstream f(*out);
+      f << g->to_dot();
+      if (!f) {
+        spdlog::error("cannot write {}", *out);
+        fail(1);
+      }
+    }
+  });
+});
+
+}  // namespace tether::cli
