@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -41,6 +42,7 @@ struct McapMessageRef {
   uint64_t publish_time = 0;
   uint64_t data_offset = 0;  ///< file offset of the payload
   uint64_t data_size = 0;
+  int32_t chunk_buffer = -1;  ///< >= 0: the payload is in a decompressed chunk, not the file
 };
 
 /// How much of a file could be read. A complete file has its footer and a valid summary.
@@ -80,12 +82,14 @@ class McapReader {
 
  private:
   void scan();
+  void parse_chunk(const std::string& body, uint64_t body_offset);
 
   std::string path_, profile_, library_;
   std::map<uint16_t, McapSchema> schemas_;
   std::map<uint16_t, McapChannel> channels_;
   std::vector<McapMessageRef> messages_;
   McapStatus status_;
+  mutable std::ifstream file_;
   std::vector<std::string> chunk_buffers_;  // decompressed chunk records (none for tether logs)
 };
 

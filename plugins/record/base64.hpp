@@ -1,0 +1,13 @@
+// Base64 (RFC 4648, with padding): how JSON messages carry bytes (JSON schema
+// "contentEncoding": "base64", as in foxglove.CompressedImage).
+#pragma once
+
+#include <string>
+
+namespace tether::record {
+
+std::string base64_encode(const void* data, size_t size);
+/// Throws std::invalid_argument for characters outside the alphabet or a bad length.
+std::string base64_decode(const std::string& text);
+
+}  // namespace tether::record

@@ -1,0 +1,15 @@
+# cmake -DDIR=schemas -DOUT=file.cpp -P embed_schemas.cmake
+# Writes a C++ source holding every DIR/<family>/<Name>.json as schema "<family>.<Name>".
+file(GLOB files ${DIR}/*/*.json)
+list(SORT files)
+set(body "// Generated from ${DIR} by embed_schemas.cmake; do not edit.\n#include <map>\n#include <string>\n\nnamespace tether::record {\n\nconst std::map<std::string, std::string>& embedded_schemas() {\n  static const std::map<std::string, std::string> schemas = {\n")
+foreach(f ${files})
+  get_filename_component(stem ${f} NAME_WE)
+  get_filename_component(dir ${f} DIRECTORY)
+  get_filename_component(family ${dir} NAME)
+  file(READ ${f} text)
+  string(APPEND body "      {\"${family}.${stem}\", R\"tether_schema(${text})tether_schema\"},\n")
+endforeach()
+string(APPEND body "  };\n  return schemas;\n}\n\n}  // namespace tether::record\n")
+file(WRITE ${OUT}.tmp "${body}")
+file(COPY_FILE ${OUT}.tmp ${OUT} ONLY_IF_DIFFERENT)

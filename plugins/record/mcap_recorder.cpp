@@ -1,0 +1,125 @@
+// mcap_recorder: writes every message arriving on its inputs to one MCAP log, with its stamp.
+// Inputs in0..in7 take any recordable type; `topics` names them. A channel is created when its
+// first message arrives (its type is known only then). Each message is flushed to the OS at
+// once, so a kill or crash keeps everything written before; stop() (normal end, SIGINT, or a
+// failure elsewhere) adds the summary and footer.
+#include <array>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <tether/plugin.hpp>
+
+#include "mcap_writer.hpp"
+#include "packet_codec.hpp"
+
+namespace tether::record {
+
+class McapRecorder : public Node {
+ public:
+  static constexpr int kInputs = 8;
+
+  void declare(Spec& s) override {
+    s.doc("Records its inputs (any recordable type) to an MCAP log readable by Foxglove.");
+    for (int i = 0; i < kInputs; ++i)
+      in_[i] = s.input<Any>("in" + std::to_string(i),
+                            "stream to record, as topic number " + std::to_string(i) +
+                                " of `topics`")
+                   .optional();
+    s.sync(SyncPolicy::Any);
+    s.param("path", "", "log file to write (.mcap); overwritten").required();
+    s.param("topics", "",
+            "comma-separated topic names for in0, in1, ... (missing or empty: /in0, /in1...)");
+    s.param("image_format", "jpeg", "how images are stored: jpeg, png (lossless) or raw")
+        .choices({"jpeg", "png", "raw"});
+    s.param("jpeg_quality", 90, "JPEG quality").range(1, 100);
+    s.param("png_level", 1, "PNG zlib level (0 none, 9 smallest)").range(0, 9);
+    s.param("flush", true,
+            "flush each message to the OS (survives kill -9); false: buffered, faster");
+  }
+
+  void start(const Params& p) override {
+    topics_ = parse_topics(p.get<std::string>("topics"));
+    images_.format = parse_image_format(p.get<std::string>("image_format"));
+    images_.jpeg_quality = p.get<int>("jpeg_quality");
+    images_.png_level = p.get<int>("png_level");
+    McapWriterOptions o;
+    o.flush_each_message = p.get<bool>("flush");
+    channel_.fill(-1);
+    writer_ = std::make_unique<McapWriter>(p.get<std::string>("path"), o);
+  }
+
+  void process(Context& ctx) override {
+    for (int i = 0; i < kInputs; ++i) {
+      const Packet& pkt = ctx.packet(in_[i]);
+      if (pkt.empty()) continue;
+      if (pkt.stamp_ns < 0)
+        throw std::runtime_error("input in" + std::to_string(i) + ": stamp " +
+                                 std::to_string(pkt.stamp_ns) +
+                                 " ns is negative; MCAP log times are unsigned");
+      std::string data;
+      try {
+        if (channel_[i] < 0) open_channel(i, pkt.type());
+        data = encode_packet(pkt, images_);
+      } catch (const CodecError& e) {
+        throw std::runtime_error("input in" + std::to_string(i) + " (topic '" + topic(i) +
+                                 "'): " + e.what());
+      }
+      const auto t = static_cast<uint64_t>(pkt.stamp_ns);
+      writer_->write_message(static_cast<uint16_t>(channel_[i]),
+                             static_cast<uint32_t>(pkt.seq), t, t, data);
+    }
+  }
+
+  void stop() override {
+    if (writer_) writer_->close();
+  }
+
+  uint64_t messages_written() const { return writer_ ? writer_->message_count() : 0; }
+
+ private:
+  static std::vector<std::string> parse_topics(const std::string& list) {
+    std::vector<std::string> out;
+    std::stringstream ss(list);
+    std::string item;
+    std::set<std::string> seen;
+    while (std::getline(ss, item, ',')) {
+      const auto b = item.find_first_not_of(" \t");
+      const auto e = item.find_last_not_of(" \t");
+      item = b == std::string::npos ? "" : item.substr(b, e - b + 1);
+      if (!item.empty() && !seen.insert(item).second)
+        throw std::invalid_argument("param 'topics': topic '" + item +
+                                    "' is named twice; give each input its own topic");
+      out.push_back(item);
+    }
+    if (out.size() > kInputs)
+      throw std::invalid_argument("param 'topics' names " + std::to_string(out.size()) +
+                                  " topics; the recorder has " + std::to_string(kInputs) +
+                                  " inputs (use a second recorder)");
+    return out;
+  }
+
+  std::string topic(int i) const {
+    if (i < static_cast<int>(topics_.size()) && !topics_[i].empty()) return topics_[i];
+    return "/in" + std::to_string(i);
+  }
+
+  void open_channel(int i, const std::string& type) {
+    const ChannelEncoding e = channel_encoding(type, images_);
+    const uint16_t schema = writer_->add_schema(e.schema_name, e.schema_encoding, e.schema_text);
+    std::map<std::string, std::string> meta{{"tether_type", type},
+                                            {"tether_input", "in" + std::to_string(i)}};
+    if (type == "Image") meta["tether_image_format"] = to_string(images_.format);
+    channel_[i] = writer_->add_channel(schema, topic(i), e.message_encoding, meta);
+  }
+
+  std::array<Input<Any>, kInputs> in_;
+  std::array<int, kInputs> channel_{};
+  std::vector<std::string> topics_;
+  ImageEncodeOptions images_;
+  std::unique_ptr<McapWriter> writer_;
+};
+
+}  // namespace tether::record
+
+TETHER_PLUGIN(tether::record::McapRecorder, "mcap_recorder")
