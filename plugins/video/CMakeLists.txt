@@ -2,3 +2,6 @@
 add_library(tether_otb STATIC otb_sequence.cpp)
 target_include_directories(tether_otb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tether_otb PUBLIC opencv_core opencv_imgcodecs)
+
+tether_add_plugin(video_source SOURCES video_source.cpp LIBRARIES opencv_videoio opencv_imgproc)
+tether_add_plugin(otb_source SOURCES otb_source.cpp LIBRARIES tether_otb)

@@ -1,0 +1,127 @@
+#include "model_fitting.hpp"
+
+#include <Eigen/LU>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "binomial_smooth.hpp"
+
+namespace tether::colour {
+namespace {
+
+void check_bgr(const cv::Mat& bgr, const char* what) {
+  if (bgr.empty()) throw std::invalid_argument(std::string(what) + ": empty image");
+  if (bgr.type() != CV_8UC3)
+    throw std::invalid_argument(std::string(what) + ": expected a bgr8 image (8-bit, 3 channels), got " +
+                                std::to_string(bgr.channels()) + " channel(s) of depth " +
+                                std::to_string(bgr.depth()));
+}
+
+// Smoothed chromaticity samples of a region, achromatic pixels left out.
+std::vector<Eigen::Vector2d> samples(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& region,
+                                     const RgLut& lut) {
+  std::vector<Eigen::Vector2d> out;
+  const cv::Rect r = region & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  for (int y = r.y; y < r.y + r.height; ++y)
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      if (!mask.empty() && !mask.at<uint8_t>(y, x)) continue;
+      const cv::Vec3b p = binomial_pixel(bgr, x, y);
+      const int cell = lut.cell(p[0], p[1], p[2]);
+      if (!lut.chromatic(cell)) continue;
+      const double s = p[0] + p[1] + p[2];
+      out.emplace_back(p[2] / s, p[1] / s);
+    }
+  return out;
+}
+
+GaussianColourModel fit(const std::vector<Eigen::Vector2d>& v) {
+  RgStatistics st;
+  for (const auto& z : v) st.add(z(0), z(1));
+  return st.model();
+}
+
+}  // namespace
+
+int accumulate_rg(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& region,
+                  const RgLut& lut, RgStatistics& stats) {
+  check_bgr(bgr, "accumulate_rg");
+  const auto v = samples(bgr, mask, region, lut);
+  for (const auto& z : v) stats.add(z(0), z(1));
+  return static_cast<int>(v.size());
+}
+
+int count_model_pixels(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& region,
+                       const RgLut& lut, const GaussianColourModel& m, double d2) {
+  int n = 0;
+  for (const auto& z : samples(bgr, mask, region, lut))
+    if (m.mahalanobis2(z) <= d2) ++n;
+  return n;
+}
+
+cv::Rect head_region(const cv::Rect2d& b, const BoxLayout& l, cv::Size image) {
+  const double w = b.width * l.head_width;
+  const cv::Rect2d r(b.x + 0.5 * (b.width - w), b.y + l.head_top * b.height, w,
+                     (l.head_bottom - l.head_top) * b.height);
+  return cv::Rect(cvRound(r.x), cvRound(r.y), std::max(1, cvRound(r.width)),
+                  std::max(1, cvRound(r.height))) &
+         cv::Rect(0, 0, image.width, image.height);
+}
+
+cv::Rect torso_region(const cv::Rect2d& b, const BoxLayout& l, cv::Size image) {
+  const double w = b.width * l.torso_width;
+  const cv::Rect2d r(b.x + 0.5 * (b.width - w), b.y + l.torso_top * b.height, w,
+                     (l.torso_bottom - l.torso_top) * b.height);
+  return cv::Rect(cvRound(r.x), cvRound(r.y), std::max(1, cvRound(r.width)),
+                  std::max(1, cvRound(r.height))) &
+         cv::Rect(0, 0, image.width, image.height);
+}
+
+ColourModelPair fit_models_from_box(const cv::Mat& bgr, const cv::Rect2d& person_box,
+                                    const AchromaticCriterion& achromatic,
+                                    const BoxLayout& layout, double area_d2) {
+  check_bgr(bgr, "fit_models_from_box");
+  if (!(person_box.width > 0 && person_box.height > 0) ||
+      (cv::Rect2d(0, 0, bgr.cols, bgr.rows) & person_box).area() <= 0)
+    throw std::invalid_argument("fit_models_from_box: box (" + std::to_string(person_box.x) + ", " +
+                                std::to_string(person_box.y) + ", " +
+                                std::to_string(person_box.width) + ", " +
+                                std::to_string(person_box.height) + ") does not cover the " +
+                                std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " image");
+  const RgLut lut(achromatic);
+  ColourModelPair pair;
+  pair.name = "initial";
+  const cv::Rect parts[2] = {head_region(person_box, layout, bgr.size()),
+                             torso_region(person_box, layout, bgr.size())};
+  const char* names[2] = {"head (face)", "torso (shirt)"};
+  for (int k = 0; k < 2; ++k) {
+    std::vector<Eigen::Vector2d> v = samples(bgr, cv::Mat(), parts[k], lut);
+    if (v.size() < 5)
+      throw std::invalid_argument(std::string("fit_models_from_box: only ") +
+                                  std::to_string(v.size()) + " chromatic pixels in the " +
+                                  names[k] + " part of the box; the achromatic criterion "
+                                  "rejects the rest (too dark, too bright or grey)");
+    GaussianColourModel m = fit(v);
+    // Refit on the typical samples: the parts also hold hair, background and shadows.
+    for (int it = 0; it < layout.refits; ++it) {
+      std::vector<Eigen::Vector2d> kept;
+      for (const auto& z : v)
+        if (m.mahalanobis2(z) <= layout.relevance_d2) kept.push_back(z);
+      if (kept.size() < 5) break;
+      m = fit(kept);
+    }
+    (k == 0 ? pair.face : pair.shirt) = m;
+    const double area = count_model_pixels(bgr, cv::Mat(), parts[k], lut, m, area_d2);
+    (k == 0 ? pair.reference_face_area : pair.reference_shirt_area) = area;
+  }
+  double sum = 0;
+  for (int y = 0; y < bgr.rows; y += 4)
+    for (int x = 0; x < bgr.cols; x += 4) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      sum += intensity_1_100(p[0] + p[1] + p[2]);
+    }
+  pair.scene_intensity = sum / (((bgr.rows + 3) / 4) * ((bgr.cols + 3) / 4));
+  return pair;
+}
+
+}  // namespace tether::colour

@@ -1,0 +1,79 @@
+// otb_source: an OTB-layout image sequence, frame by frame, with its ground-truth box.
+#include <stdexcept>
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
+
+#include "otb_sequence.hpp"
+
+namespace tether::video {
+
+class OtbSource : public Node {
+ public:
+  void declare(Spec& s) override {
+    s.doc("OTB image sequence (img/%04d.jpg + groundtruth_rect.txt): frames and ground truth.");
+    image_ = s.output<Image>("image", "frame (bgr8)");
+    truth_ = s.output<Target>("truth", "ground truth of the frame: has_truth, truth (x,y,w,h)");
+    s.param("path", "", "sequence folder").required();
+    s.param("fps", 30.0, "frame rate for stamps and pacing").range(0.1, 1000);
+    s.param("realtime", false, "pace frames to `fps`; false: as fast as possible");
+    s.param("loop", false, "start again after the last frame");
+    s.param("first_frame", 1, "1-based frame to start at").min(1);
+    s.param("max_frames", 0, "stop after this many frames (0: all)").min(0);
+  }
+
+  void start(const Params& p) override {
+    seq_ = OtbSequence::load(p.get<std::string>("path"));
+    period_ns_ = static_cast<int64_t>(1e9 / p.get<double>("fps"));
+    realtime_ = p.get<bool>("realtime");
+    loop_ = p.get<bool>("loop");
+    first_ = static_cast<size_t>(p.get<int64_t>("first_frame") - 1);
+    max_frames_ = p.get<int64_t>("max_frames");
+    if (first_ >= seq_.size())
+      throw std::invalid_argument("first_frame " + std::to_string(first_ + 1) + " beyond the " +
+                                  std::to_string(seq_.size()) + " frames of " + seq_.dir);
+    next_ = first_;
+    sent_ = 0;
+    t0_ns_ = now_ns();
+  }
+
+  void process(Context& ctx) override {
+    if (ctx.stopping() || (max_frames_ > 0 && sent_ >= max_frames_)) return ctx.finish();
+    if (next_ >= seq_.size()) {
+      if (!loop_) return ctx.finish();
+      next_ = first_;
+    }
+    if (realtime_) ctx.sleep_until(t0_ns_ + sent_ * period_ns_);
+    Image img;
+    img.pixels = seq_.read_frame(next_);
+    img.camera.width = img.pixels.cols;
+    img.camera.height = img.pixels.rows;
+    img.camera.frame_id = seq_.frames[next_];
+    Target t;
+    t.id = static_cast<int>(next_ + 1);
+    t.has_truth = seq_.has_truth(next_);
+    if (t.has_truth) {
+      t.truth = seq_.truth[next_];
+      t.present = true;
+      t.box = t.truth;
+      t.center = {t.truth.x + t.truth.width / 2, t.truth.y + t.truth.height / 2};
+      t.confidence = 1;
+    }
+    ctx.set_stamp(sent_ * period_ns_);
+    ++next_;
+    ++sent_;
+    ctx.send(image_, std::move(img));
+    ctx.send(truth_, std::move(t));
+  }
+
+ private:
+  Output<Image> image_;
+  Output<Target> truth_;
+  OtbSequence seq_;
+  int64_t period_ns_ = 0, t0_ns_ = 0, max_frames_ = 0, sent_ = 0;
+  size_t first_ = 0, next_ = 0;
+  bool realtime_ = false, loop_ = false;
+};
+
+}  // namespace tether::video
+
+TETHER_PLUGIN(tether::video::OtbSource, "otb_source")
