@@ -145,9 +145,14 @@ json image_to_json(const Image& img, int64_t stamp_ns, const ImageEncodeOptions&
                        to_string(o.format) + "; set the recorder's image_format to " +
                        (jpeg ? "png or raw" : "raw"));
     // imencode takes BGR order; RGB sources are swapped (exactly) and swapped back on decode.
-    cv::Mat bgr = img.pixels;
-    if (img.encoding == "rgb8" && ch == 3) cv::cvtColor(img.pixels, bgr, cv::COLOR_RGB2BGR);
-    if (img.encoding == "rgba8" && ch == 4) cv::cvtColor(img.pixels, bgr, cv::COLOR_RGBA2BGRA);
+    // The swap goes to a new matrix: the message's pixels are shared and must not change.
+    cv::Mat bgr;
+    if (img.encoding == "rgb8" && ch == 3)
+      cv::cvtColor(img.pixels, bgr, cv::COLOR_RGB2BGR);
+    else if (img.encoding == "rgba8" && ch == 4)
+      cv::cvtColor(img.pixels, bgr, cv::COLOR_RGBA2BGRA);
+    else
+      bgr = img.pixels;
     std::vector<uchar> buf;
     const std::vector<int> params =
         jpeg ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality}

@@ -1,0 +1,172 @@
+// Message and image codecs: what a log holds for each framework type, exactly.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "base64.hpp"
+#include "image_codec.hpp"
+#include "message_codec.hpp"
+#include "packet_codec.hpp"
+#include "record_test_nodes.hpp"
+#include "schemas.hpp"
+
+using namespace tether::record;
+using nlohmann::json;
+
+TEST(Base64, MatchesRfc4648VectorsAndRejectsBadText) {
+  const std::pair<std::string, std::string> v[] = {
+      {"", ""}, {"f", "Zg=="}, {"fo", "Zm8="}, {"foo", "Zm9v"}, {"foob", "Zm9vYg=="},
+      {"fooba", "Zm9vYmE="}, {"foobar", "Zm9vYmFy"}};
+  for (const auto& [plain, coded] : v) {
+    EXPECT_EQ(base64_encode(plain.data(), plain.size()), coded);
+    EXPECT_EQ(base64_decode(coded), plain);
+  }
+  std::string all;
+  for (int i = 0; i < 256; ++i) all += static_cast<char>(i);
+  EXPECT_EQ(base64_decode(base64_encode(all.data(), all.size())), all);
+  EXPECT_THROW(base64_decode("Zm9"), std::invalid_argument);
+  EXPECT_THROW(base64_decode("Zm*v"), std::invalid_argument);
+  EXPECT_THROW(base64_decode("Z=9v"), std::invalid_argument);
+}
+
+TEST(Schemas, CompressedImageIsFoxglovesOwnSchema) {
+  const json s = json::parse(schema_text("foxglove.CompressedImage"));
+  EXPECT_EQ(s["title"], "foxglove.CompressedImage");
+  EXPECT_EQ(s["properties"]["data"]["contentEncoding"], "base64");
+  EXPECT_EQ(s["required"], json({"timestamp", "frame_id", "data", "format"}));
+  for (const std::string& type : recordable_types()) {
+    const ChannelEncoding e = channel_encoding(type, {});
+    EXPECT_EQ(json::parse(e.schema_text)["title"], e.schema_name) << type;
+  }
+}
+
+TEST(MessageCodec, EveryTypeRoundTripsBitExactThroughJsonText) {
+  for (const rtest::Scripted& s : rtest::make_script(6)) {
+    const std::string type = s.packet.type();
+    const std::string bytes = encode_packet(s.packet, {ImageFormat::Png, 90, 1});
+    const tether::Packet back = decode_packet(type, bytes, s.stamp_ns);
+    EXPECT_TRUE(rtest::same_packet(s.packet, back)) << type << ": " << bytes.substr(0, 300);
+    EXPECT_EQ(back.stamp_ns, s.stamp_ns);
+    EXPECT_EQ(time_from_json(json::parse(bytes)["timestamp"]), s.stamp_ns) << type;
+  }
+}
+
+TEST(MessageCodec, NonFiniteNumbersAreStringsNotNull) {
+  tether::VelocityCommand v{std::numeric_limits<double>::quiet_NaN(),
+                            -std::numeric_limits<double>::infinity()};
+  const json j = to_json(v, 5);
+  EXPECT_EQ(j["linear"], "NaN");
+  EXPECT_EQ(j["angular"], "-Infinity");
+  EXPECT_TRUE(std::isnan(velocity_from_json(j).linear));
+}
+
+TEST(MessageCodec, OdometryIsFoxgloveOdometryWithAnExactTheta) {
+  tether::OdometryPose o{1.5, -2, 0.1 + 0.2, 0.4, -0.05};
+  const json j = to_json(o, 1'500'000'000);
+  EXPECT_EQ(j["timestamp"], json({{"sec", 1}, {"nsec", 500'000'000}}));
+  EXPECT_NEAR(2 * std::atan2(j["pose"]["orientation"]["z"].get<double>(),
+                             j["pose"]["orientation"]["w"].get<double>()),
+              o.theta, 1e-12);
+  EXPECT_DOUBLE_EQ(j["linear_velocity"]["x"], 0.4);
+  EXPECT_TRUE(rtest::same(odometry_from_json(j), o));
+  // Written by another tool (no tether metadata): theta from the quaternion.
+  json other = j;
+  other.erase("metadata");
+  EXPECT_NEAR(odometry_from_json(other).theta, o.theta, 1e-12);
+}
+
+TEST(MessageCodec, MissingOrWrongFieldsAreErrorsNamingTheField) {
+  json j = to_json(tether::Target{}, 0);
+  j.erase("confidence");
+  try {
+    target_from_json(j);
+    FAIL();
+  } catch (const CodecError& e) {
+    EXPECT_NE(std::string(e.what()).find("'confidence'"), std::string::npos);
+  }
+  json w = to_json(tether::Window{}, 0);
+  w["full_frame"] = "yes";
+  EXPECT_THROW(window_from_json(w), CodecError);
+  EXPECT_THROW(decode_packet("Target", "{not json", 0), CodecError);
+  EXPECT_THROW(decode_packet("Blob", "{}", 0), CodecError);
+  EXPECT_THROW(time_to_json(-1), CodecError);
+}
+
+namespace {
+cv::Mat crossing_frame() {
+  cv::Mat m = cv::imread(std::string(TETHER_SHARED_DATA) + "/otb/Crossing/img/0001.jpg");
+  EXPECT_FALSE(m.empty());
+  return m;
+}
+}  // namespace
+
+TEST(ImageCodec, PngAndRawAreLosslessForEveryPixelLayout) {
+  const cv::Mat bgr = crossing_frame();
+  cv::Mat gray, rgb, bgra, u16, f32;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
+  gray.convertTo(u16, CV_16U, 257);
+  gray.convertTo(f32, CV_32F, 1.0 / 255);
+  const std::pair<cv::Mat, std::string> cases[] = {
+      {bgr, "bgr8"}, {gray, "mono8"}, {rgb, "rgb8"}, {bgra, "bgra8"}, {u16, "16UC1"}};
+  for (const auto& [pixels, enc] : cases)
+    for (ImageFormat f : {ImageFormat::Png, ImageFormat::Raw}) {
+      tether::Image img;
+      img.pixels = pixels;
+      img.encoding = enc;
+      const json j = image_to_json(img, 42, {f, 90, 1});
+      EXPECT_EQ(j.contains("format"), f == ImageFormat::Png) << enc;
+      EXPECT_TRUE(rtest::same(image_from_json(j), img)) << enc << " as " << to_string(f);
+    }
+  tether::Image fimg;
+  fimg.pixels = f32;
+  fimg.encoding = "32FC1";
+  EXPECT_TRUE(rtest::same(image_from_json(image_to_json(fimg, 1, {ImageFormat::Raw})), fimg));
+  EXPECT_THROW(image_to_json(fimg, 1, {ImageFormat::Png}), CodecError);
+  // A region of interest (non-continuous rows) is stored as its own pixels.
+  tether::Image roi;
+  roi.pixels = bgr(cv::Rect(10, 20, 101, 50));
+  EXPECT_TRUE(rtest::same(image_from_json(image_to_json(roi, 1, {ImageFormat::Raw})).pixels, roi.pixels));
+}
+
+TEST(ImageCodec, JpegIsCloseAndReadableAsARealJpeg) {
+  tether::Image img;
+  img.pixels = crossing_frame();
+  const json j = image_to_json(img, 7, {ImageFormat::Jpeg, 90, 1});
+  EXPECT_EQ(j["format"], "jpeg");
+  const std::string bytes = base64_decode(j["data"]);
+  ASSERT_GT(bytes.size(), 2u);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[0]), 0xFF);  // JPEG SOI marker
+  EXPECT_EQ(static_cast<unsigned char>(bytes[1]), 0xD8);
+  const tether::Image back = image_from_json(j);
+  ASSERT_EQ(back.pixels.size(), img.pixels.size());
+  EXPECT_GT(cv::PSNR(back.pixels, img.pixels), 30.0);
+}
+
+TEST(ImageCodec, CorruptImageDataIsAClearError) {
+  tether::Image img;
+  img.pixels = crossing_frame();
+  json j = image_to_json(img, 7, {ImageFormat::Png, 90, 1});
+  j["data"] = base64_encode("not a png", 9);
+  EXPECT_THROW(image_from_json(j), CodecError);
+  json r = image_to_json(img, 7, {ImageFormat::Raw});
+  r["height"] = 10000;
+  EXPECT_THROW(image_from_json(r), CodecError);
+  tether::Image empty;
+  EXPECT_THROW(image_to_json(empty, 7, {}), CodecError);
+}
+
+TEST(DepthCodec, DepthIsRawImage32FC1BitExactWithNaN) {
+  const auto script = rtest::make_script(1);
+  for (const auto& s : script)
+    if (s.packet.is<tether::DepthImage>()) {
+      const auto& d = *s.packet.as<tether::DepthImage>();
+      const json j = depth_to_json(d, 3);
+      EXPECT_EQ(j["encoding"], "32FC1");
+      EXPECT_TRUE(rtest::same(depth_from_json(j), d));
+      return;
+    }
+  FAIL() << "script has no depth image";
+}
