@@ -21,8 +21,6 @@ ColourPersonDetector::ColourPersonDetector(const DetectorConfig& config, ColourM
   if (!(config_.face_threshold > 0 && config_.face_threshold < 1 && config_.shirt_threshold > 0 &&
         config_.shirt_threshold < 1))
     throw std::invalid_argument("colour detector: thresholds must lie in (0, 1)");
-  face_level_ = std::max<uint8_t>(1, ProbabilityTable::level(config_.face_threshold));
-  shirt_level_ = std::max<uint8_t>(1, ProbabilityTable::level(config_.shirt_threshold));
   if (config_.lighting != "auto") {
     pair_ = models_.find(config_.lighting);
     if (pair_ < 0) {
@@ -42,6 +40,11 @@ void ColourPersonDetector::use_pair(int index) {
 }
 
 void ColourPersonDetector::rebuild_tables() {
+  const ColourModelPair& mp = models_.pairs[pair_];
+  face_threshold_ = mp.face_threshold > 0 ? mp.face_threshold : config_.face_threshold;
+  shirt_threshold_ = mp.shirt_threshold > 0 ? mp.shirt_threshold : config_.shirt_threshold;
+  face_level_ = std::max<uint8_t>(1, ProbabilityTable::level(face_threshold_));
+  shirt_level_ = std::max<uint8_t>(1, ProbabilityTable::level(shirt_threshold_));
   face_table_.build(models_.pairs[pair_].face, lut_);
   shirt_table_.build(models_.pairs[pair_].shirt, lut_);
   build_class_table(face_table_, face_level_, shirt_table_, shirt_level_, classes_);
@@ -226,9 +229,9 @@ double ColourPersonDetector::adapt(const cv::Mat& roi, const Person& person, con
     g.Sigma /= truncated_variance_factor(-2.0 * std::log(threshold));
     return st.n >= 5 ? g : GaussianColourModel{};
   };
-  const GaussianColourModel face = measure(face_cc_, person.face, raw_face_, config_.face_threshold);
+  const GaussianColourModel face = measure(face_cc_, person.face, raw_face_, face_threshold_);
   const GaussianColourModel shirt =
-      measure(shirt_cc_, person.shirt, raw_shirt_, config_.shirt_threshold);
+      measure(shirt_cc_, person.shirt, raw_shirt_, shirt_threshold_);
   if (face.valid()) mp.face = adapt_model(mp.face, face, rate);
   if (shirt.valid()) mp.shirt = adapt_model(mp.shirt, shirt, rate);
   rebuild_tables();

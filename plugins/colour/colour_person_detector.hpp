@@ -75,6 +75,7 @@ class ColourPersonDetector {
   RgLut lut_;
   ProbabilityTable face_table_, shirt_table_;
   std::vector<uint8_t> classes_;
+  double face_threshold_ = 0, shirt_threshold_ = 0;  // in use: the pair's, else the config's
   uint8_t face_level_ = 0, shirt_level_ = 0;
   int pair_ = 0;
   bool first_frame_ = true;

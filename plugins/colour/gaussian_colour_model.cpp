@@ -130,6 +130,12 @@ ColourModelSet ColourModelSet::load_yaml(const std::string& path) {
     m.reference_face_area = read_number(p, "reference_face_area", 0, path);
     m.reference_shirt_area = read_number(p, "reference_shirt_area", 0, path);
     m.scene_intensity = read_number(p, "scene_intensity", -1, path);
+    m.face_threshold = read_number(p, "face_threshold", 0, path);
+    m.shirt_threshold = read_number(p, "shirt_threshold", 0, path);
+    if (m.face_threshold < 0 || m.face_threshold >= 1 || m.shirt_threshold < 0 ||
+        m.shirt_threshold >= 1)
+      throw std::runtime_error(where(path, p) + ": face_threshold and shirt_threshold must lie "
+                                                "in [0, 1) (0: the detector's)");
     if (set.find(m.name) >= 0)
       throw std::runtime_error(where(path, p) + ": duplicate pair name '" + m.name + "'");
     set.pairs.push_back(m);
@@ -147,6 +153,8 @@ void ColourModelSet::save_yaml(const std::string& path) const {
     n["reference_face_area"] = p.reference_face_area;
     n["reference_shirt_area"] = p.reference_shirt_area;
     n["scene_intensity"] = p.scene_intensity;
+    if (p.face_threshold > 0) n["face_threshold"] = p.face_threshold;
+    if (p.shirt_threshold > 0) n["shirt_threshold"] = p.shirt_threshold;
     root["pairs"].push_back(n);
   }
   YAML::Emitter out;

@@ -44,6 +44,9 @@ struct ColourModelPair {
   double reference_face_area = 0;   ///< px, measured when the model was built (0: unknown)
   double reference_shirt_area = 0;  ///< px
   double scene_intensity = -1;      ///< mean 1..100 intensity of the training images (-1: unknown)
+  /// Thresholds (relative probability, as DetectorConfig) calibrated with the model; 0: use
+  /// the detector's.
+  double face_threshold = 0, shirt_threshold = 0;
 };
 
 /// The pairs a detector can choose from. YAML:
@@ -54,6 +57,8 @@ struct ColourModelPair {
 ///       reference_face_area: 900
 ///       reference_shirt_area: 4000
 ///       scene_intensity: 42
+///       face_threshold: 0.1     # optional
+///       shirt_threshold: 0.1    # optional
 struct ColourModelSet {
   std::vector<ColourModelPair> pairs;
 

@@ -1,6 +1,7 @@
 #include "model_fitting.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -94,8 +95,26 @@ ColourModelPair fit_models_from_box(const cv::Mat& bgr, const cv::Rect2d& person
   const cv::Rect parts[2] = {head_region(person_box, layout, bgr.size()),
                              torso_region(person_box, layout, bgr.size())};
   const char* names[2] = {"head (face)", "torso (shirt)"};
+  // Background model from a ring around the box: part pixels it explains well are background
+  // showing through (a head is narrower than its box), not face or shirt.
+  const cv::Rect box(cvRound(person_box.x), cvRound(person_box.y), cvRound(person_box.width),
+                     cvRound(person_box.height));
+  const int mx = std::max(2, box.width / 2), my = std::max(2, box.height / 4);
+  const cv::Rect outer = cv::Rect(box.x - mx, box.y - my, box.width + 2 * mx, box.height + 2 * my) &
+                         cv::Rect(0, 0, bgr.cols, bgr.rows);
+  cv::Mat ring(bgr.size(), CV_8UC1, cv::Scalar(0));
+  ring(outer).setTo(255);
+  ring(box & cv::Rect(0, 0, bgr.cols, bgr.rows)).setTo(0);
+  const std::vector<Eigen::Vector2d> bg = samples(bgr, ring, outer, lut);
+  const GaussianColourModel background = bg.size() >= 5 ? fit(bg) : GaussianColourModel{};
   for (int k = 0; k < 2; ++k) {
     std::vector<Eigen::Vector2d> v = samples(bgr, cv::Mat(), parts[k], lut);
+    if (background.valid()) {
+      std::vector<Eigen::Vector2d> fg;
+      for (const auto& z : v)
+        if (background.mahalanobis2(z) > layout.background_d2) fg.push_back(z);
+      if (fg.size() >= 5) v.swap(fg);
+    }
     if (v.size() < 5)
       throw std::invalid_argument(std::string("fit_models_from_box: only ") +
                                   std::to_string(v.size()) + " chromatic pixels in the " +
@@ -111,6 +130,16 @@ ColourModelPair fit_models_from_box(const cv::Mat& bgr, const cv::Rect2d& person
       m = fit(kept);
     }
     (k == 0 ? pair.face : pair.shirt) = m;
+    // Threshold calibrated on the surroundings: accept at most `background_accept` of them.
+    if (bg.size() >= 20) {
+      std::vector<double> d2;
+      d2.reserve(bg.size());
+      for (const auto& z : bg) d2.push_back(m.mahalanobis2(z));
+      const size_t q = static_cast<size_t>(layout.background_accept * (d2.size() - 1));
+      std::nth_element(d2.begin(), d2.begin() + q, d2.end());
+      const double c = std::clamp(d2[q], layout.min_threshold_d2, area_d2);
+      (k == 0 ? pair.face_threshold : pair.shirt_threshold) = std::exp(-0.5 * c);
+    }
     const double area = count_model_pixels(bgr, cv::Mat(), parts[k], lut, m, area_d2);
     (k == 0 ? pair.reference_face_area : pair.reference_shirt_area) = area;
   }

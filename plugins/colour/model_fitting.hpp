@@ -20,7 +20,10 @@ int accumulate_rg(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& regio
 struct BoxLayout {
   double head_top = 0.0, head_bottom = 0.16, head_width = 0.6;
   double torso_top = 0.22, torso_bottom = 0.55, torso_width = 0.7;
-  double relevance_d2 = 4.6;  ///< refit on samples within this d^2 (drops background pixels)
+  double relevance_d2 = 4.6;  ///< refit on samples within this d^2 of the first fit
+  double background_d2 = 4.6;  ///< part pixels within this d^2 of the surrounding colours are dropped
+  double background_accept = 0.05;  ///< thresholds accept at most this share of surrounding pixels
+  double min_threshold_d2 = 0.5;    ///< ... but never tighter than this d^2
   int refits = 2;
 };
 

@@ -68,8 +68,11 @@ void build_class_table(const ProbabilityTable& face, uint8_t face_level,
   const uint8_t* s = shirt.data();
   // A threshold of 0 would take every cell; keep achromatic (0) cells out regardless.
   const uint8_t fl = std::max<uint8_t>(face_level, 1), sl = std::max<uint8_t>(shirt_level, 1);
-  for (int c = 0; c < kRgCells; ++c)
-    classes[c] = static_cast<uint8_t>((f[c] >= fl ? 1 : 0) | (s[c] >= sl ? 2 : 0));
+  // A pixel is face or shirt, not both: where both pass, the more probable class takes it.
+  for (int c = 0; c < kRgCells; ++c) {
+    const bool face_ok = f[c] >= fl, shirt_ok = s[c] >= sl;
+    classes[c] = static_cast<uint8_t>(face_ok && (!shirt_ok || f[c] >= s[c]) ? 1 : shirt_ok ? 2 : 0);
+  }
 }
 
 }  // namespace tether::colour

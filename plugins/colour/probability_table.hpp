@@ -32,8 +32,9 @@ class ProbabilityTable {
   int r0_ = 0, r1_ = -1, g0_ = 0, g1_ = -1;  // support box in bins, inclusive
 };
 
-/// The two thresholded tables folded into one: bit 0 face, bit 1 shirt. Threshold levels as
-/// from ProbabilityTable::level; a cell is in a class when its level is >= the threshold.
+/// The two thresholded tables folded into one: 1 face, 2 shirt, 0 neither. Threshold levels as
+/// from ProbabilityTable::level; a cell is in a class when its level is >= the threshold, and
+/// in the more probable one (face on ties) when in both.
 void build_class_table(const ProbabilityTable& face, uint8_t face_level,
                        const ProbabilityTable& shirt, uint8_t shirt_level,
                        std::vector<uint8_t>& classes);
