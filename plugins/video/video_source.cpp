@@ -1,5 +1,6 @@
 // video_source: frames from a camera (device index or V4L2 path) or a video file, through
 // cv::VideoCapture.
+#include <filesystem>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <stdexcept>
@@ -39,6 +40,12 @@ class VideoSource : public Node {
     if (path_.empty() && device < 0)
       throw std::invalid_argument("set `path` (file or /dev/videoN) or `device` (camera index)");
     live_ = path_.empty() || path_.rfind("/dev/video", 0) == 0;
+    // Plain file paths are checked first: OpenCV's own message for a missing file is cryptic.
+    const bool url_or_pipeline = path_.find("://") != std::string::npos ||
+                                 path_.find('!') != std::string::npos ||
+                                 path_.find('%') != std::string::npos;
+    if (!path_.empty() && !live_ && !url_or_pipeline && !std::filesystem::exists(path_))
+      throw std::runtime_error("video file '" + path_ + "' does not exist");
     const bool ok = path_.empty() ? cap_.open(device) : cap_.open(path_);
     source_name_ = path_.empty() ? "camera " + std::to_string(device) : "'" + path_ + "'";
     if (!ok || !cap_.isOpened())

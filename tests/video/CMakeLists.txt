@@ -1,0 +1,2 @@
+tether_add_test(otb_sequence_test SOURCES otb_sequence_test.cpp LIBRARIES tether_otb)
+tether_add_test(video_sources_test SOURCES video_sources_test.cpp LIBRARIES opencv_imgcodecs opencv_videoio)

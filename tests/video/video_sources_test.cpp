@@ -1,0 +1,214 @@
+// video_source and otb_source in graphs: frames, sizes, stamps, ground truth, looping and the
+// errors bad input gives.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <tether/graph.hpp>
+#include <tether/plugin.hpp>
+#include <tether/runtime.hpp>
+#include <tether/types.hpp>
+
+namespace fs = std::filesystem;
+using namespace tether;
+
+namespace {
+
+struct Seen {
+  std::vector<int64_t> stamps;
+  std::vector<cv::Size> sizes;
+  std::vector<Target> truths;
+};
+Seen& seen() {
+  static Seen s;
+  return s;
+}
+
+class RecordImage : public Node {
+ public:
+  void declare(Spec& s) override { in_ = s.input<Image>("in", "frames"); }
+  void process(Context& ctx) override {
+    seen().stamps.push_back(ctx.stamp_ns());
+    seen().sizes.push_back(ctx.get(in_)->pixels.size());
+  }
+  Input<Image> in_;
+};
+
+class RecordTruth : public Node {
+ public:
+  void declare(Spec& s) override {
+    img_ = s.input<Image>("image", "frames");
+    truth_ = s.input<Target>("truth", "ground truth");
+  }
+  void process(Context& ctx) override {
+    seen().sizes.push_back(ctx.get(img_)->pixels.size());
+    seen().truths.push_back(*ctx.get(truth_));
+  }
+  Input<Image> img_;
+  Input<Target> truth_;
+};
+
+}  // namespace
+
+TETHER_PLUGIN(RecordImage, "test_record_image")
+TETHER_PLUGIN(RecordTruth, "test_record_truth")
+
+namespace {
+
+RunResult run(GraphDesc& g) {
+  auto& reg = PluginRegistry::global();
+  reg.load_default();
+  Diagnostics d;
+  auto graph = build_graph(g, reg, d);
+  if (!graph) {
+    RunResult r;
+    r.ok = false;
+    r.error = d.format();
+    return r;
+  }
+  seen() = {};
+  Runtime rt(*graph);
+  RunOptions o;
+  o.deterministic = true;
+  return rt.run(o);
+}
+
+GraphDesc video_graph(const std::map<std::string, std::string>& params) {
+  GraphDesc g;
+  auto& cam = g.add_node("cam", "video_source");
+  for (const auto& [k, v] : params) cam.params[k] = YAML::Load(v);
+  g.add_node("rec", "test_record_image");
+  g.add_edge("cam.image", "rec.in");
+  return g;
+}
+
+const std::string kVideo = TETHER_SHARED_DATA "/video/vtest.avi";
+
+}  // namespace
+
+TEST(VideoSource, ReadsFramesResizedWithFrameTimeStamps) {
+  auto g = video_graph({{"path", kVideo}, {"max_frames", "5"}, {"width", "320"},
+                        {"height", "240"}, {"realtime", "false"}});
+  const RunResult r = run(g);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(seen().sizes.size(), 5u);
+  EXPECT_EQ(seen().sizes[0], cv::Size(320, 240));
+  // vtest.avi is 10 fps: frame k is stamped k * 100 ms when not paced to the wall clock.
+  EXPECT_EQ(seen().stamps[3] - seen().stamps[2], 100'000'000);
+}
+
+TEST(VideoSource, NativeSizeAndFpsOverride) {
+  auto g = video_graph({{"path", kVideo}, {"max_frames", "3"}, {"fps", "25"}});
+  const RunResult r = run(g);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(seen().sizes.size(), 3u);
+  EXPECT_EQ(seen().sizes[0], cv::Size(768, 576));
+  EXPECT_EQ(seen().stamps[1] - seen().stamps[0], 40'000'000);
+}
+
+TEST(VideoSource, LoopsAShortFile) {
+  // A 3-frame file written here, looped to 7 frames.
+  const fs::path file = fs::temp_directory_path() / ("tether_loop_" + std::to_string(::getpid()) + ".avi");
+  {
+    cv::VideoWriter w(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, {64, 48});
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 3; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(40 * i, 0, 0)));
+  }
+  auto g = video_graph({{"path", file.string()}, {"loop", "true"}, {"max_frames", "7"},
+                        {"realtime", "false"}});
+  const RunResult r = run(g);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(seen().sizes.size(), 7u);
+  fs::remove(file);
+}
+
+TEST(VideoSource, MissingFileIsAClearError) {
+  auto g = video_graph({{"path", "/nonexistent/clip.avi"}});
+  const RunResult r = run(g);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("/nonexistent/clip.avi"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("cam"), std::string::npos) << r.error;
+}
+
+TEST(VideoSource, NeedsAPathOrADevice) {
+  auto g = video_graph({});
+  const RunResult r = run(g);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("device"), std::string::npos) << r.error;
+}
+
+namespace {
+
+GraphDesc otb_graph(const std::string& path, const std::map<std::string, std::string>& params = {}) {
+  GraphDesc g;
+  auto& src = g.add_node("src", "otb_source");
+  src.params["path"] = YAML::Node(path);
+  for (const auto& [k, v] : params) src.params[k] = YAML::Load(v);
+  g.add_node("rec", "test_record_truth");
+  g.add_edge("src.image", "rec.image");
+  g.add_edge("src.truth", "rec.truth");
+  return g;
+}
+
+}  // namespace
+
+TEST(OtbSource, EmitsEveryFrameWithItsGroundTruth) {
+  auto g = otb_graph(TETHER_SHARED_DATA "/otb/Crossing");
+  const RunResult r = run(g);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(seen().truths.size(), 120u);
+  EXPECT_EQ(seen().sizes[0], cv::Size(360, 240));
+  const Target& t0 = seen().truths[0];
+  EXPECT_TRUE(t0.has_truth);
+  EXPECT_EQ(t0.truth, cv::Rect2d(205, 151, 17, 50));
+  EXPECT_EQ(t0.id, 1);
+  EXPECT_DOUBLE_EQ(t0.center.x, 205 + 8.5);
+}
+
+TEST(OtbSource, FirstFrameAndMaxFrames) {
+  auto g = otb_graph(TETHER_SHARED_DATA "/otb/Crossing", {{"first_frame", "3"}, {"max_frames", "4"}});
+  const RunResult r = run(g);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(seen().truths.size(), 4u);
+  EXPECT_EQ(seen().truths[0].id, 3);
+  EXPECT_EQ(seen().truths[0].truth, cv::Rect2d(201, 150, 18, 49));
+}
+
+TEST(OtbSource, UnreadableImageFailsNamingTheFile) {
+  fs::path dir = fs::temp_directory_path() / ("tether_otb_src_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "img");
+  cv::imwrite((dir / "img" / "0001.jpg").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(90)));
+  std::ofstream(dir / "img" / "0002.jpg") << "garbage";
+  std::ofstream(dir / "groundtruth_rect.txt") << "1,1,4,4\n1,1,4,4\n";
+  auto g = otb_graph(dir.string());
+  const RunResult r = run(g);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("0002.jpg"), std::string::npos) << r.error;
+  EXPECT_EQ(seen().truths.size(), 1u);
+  fs::remove_all(dir);
+}
+
+TEST(OtbSource, MalformedGroundTruthFailsAtStart) {
+  fs::path dir = fs::temp_directory_path() / ("tether_otb_gt_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "img");
+  cv::imwrite((dir / "img" / "0001.jpg").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(90)));
+  std::ofstream(dir / "groundtruth_rect.txt") << "1;2;x;4\n";
+  auto g = otb_graph(dir.string());
+  const RunResult r = run(g);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("groundtruth_rect.txt:1"), std::string::npos) << r.error;
+  EXPECT_TRUE(seen().truths.empty());
+  fs::remove_all(dir);
+}
+
+TEST(OtbSource, MissingSequenceIsAClearError) {
+  auto g = otb_graph("/nonexistent/Seq");
+  const RunResult r = run(g);
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("/nonexistent/Seq"), std::string::npos) << r.error;
+}
