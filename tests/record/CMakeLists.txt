@@ -2,3 +2,20 @@
 # reference reader @mcap/core (npm) on our logs.
 tether_add_test(record_file_test SOURCES mcap_file_test.cpp LIBRARIES tether_mcap)
 tether_add_test(record_codec_test SOURCES codec_test.cpp record_test_nodes.cpp LIBRARIES tether_mcap)
+tether_add_test(record_graph_test SOURCES recorder_player_test.cpp record_test_nodes.cpp
+  LIBRARIES tether_mcap)
+# The graph tests load mcap_recorder/mcap_player and tick_source from the build tree.
+add_dependencies(record_graph_test tether_record tether_core_nodes)
+
+# Crash safety: a child process that records until it is killed or interrupted.
+add_executable(record_crash_child crash_child.cpp)
+target_link_libraries(record_crash_child PRIVATE tether::tether tether_mcap)
+target_compile_definitions(record_crash_child PRIVATE TETHER_PLUGIN_DIR="${TETHER_PLUGIN_OUTPUT_DIR}")
+set_target_properties(record_crash_child PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+tether_add_test(record_crash_test SOURCES crash_safety_test.cpp LIBRARIES tether_mcap)
+add_dependencies(record_crash_test record_crash_child tether_record)
+
+# @mcap/core reads our logs (npm installs it into <build>/record-npm on first run).
+tether_add_test(record_mcap_core_test SOURCES mcap_core_reader_test.cpp record_test_nodes.cpp
+  LIBRARIES tether_mcap)
+add_dependencies(record_mcap_core_test tether_record)

@@ -1,0 +1,94 @@
+// Child process for the crash-safety tests: records until the parent kills or interrupts it.
+//   record_crash_child writer PATH   McapWriter alone, one Target message per millisecond
+//   record_crash_child graph PATH    a real-time graph: paced Target source -> mcap_recorder,
+//                                    with SIGINT/SIGTERM handlers (exit 130 when interrupted)
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include <tether/graph.hpp>
+#include <tether/plugin.hpp>
+#include <tether/registry.hpp>
+#include <tether/runtime.hpp>
+#include <tether/types.hpp>
+
+#include "mcap_writer.hpp"
+#include "packet_codec.hpp"
+
+namespace {
+
+// Targets at 1 kHz, stamped with the clock, until the run stops.
+class PacedTargets : public tether::Node {
+ public:
+  void declare(tether::Spec& s) override {
+    s.doc("crash test: Targets at 1 kHz until stopped");
+    out_ = s.output<tether::Target>("target", "");
+  }
+  void process(tether::Context& ctx) override {
+    if (ctx.stopping()) return ctx.finish();
+    if (next_ns_ == 0) next_ns_ = tether::now_ns();
+    ctx.sleep_until(next_ns_);
+    next_ns_ += 1'000'000;
+    ctx.set_stamp(tether::now_ns());
+    tether::Target t;
+    t.present = true;
+    t.center = {static_cast<double>(n_), 1.0 / (n_ + 1)};
+    t.id = static_cast<int>(n_++);
+    ctx.send(out_, t);
+  }
+
+ private:
+  tether::Output<tether::Target> out_;
+  int64_t next_ns_ = 0;
+  uint64_t n_ = 0;
+};
+
+}  // namespace
+
+TETHER_PLUGIN(PacedTargets, "rt_paced_targets")
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: %s writer|graph PATH\n", argv[0]);
+    return 2;
+  }
+  const std::string mode = argv[1], path = argv[2];
+  using namespace tether::record;
+  if (mode == "writer") {
+    McapWriter w(path);
+    const ChannelEncoding e = channel_encoding("Target", {});
+    const uint16_t c = w.add_channel(w.add_schema(e.schema_name, e.schema_encoding, e.schema_text),
+                                     "/target", "json", {{"tether_type", "Target"}});
+    for (uint32_t i = 0;; ++i) {
+      tether::Target t;
+      t.id = static_cast<int>(i);
+      const int64_t stamp = tether::now_ns();
+      w.write_message(c, i, stamp, stamp,
+                      encode_packet(tether::Packet::of<tether::Target>(
+                                        std::make_shared<const tether::Target>(t), stamp),
+                                    {}));
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  auto& reg = tether::PluginRegistry::global();
+  reg.load_default();
+  if (!reg.find("mcap_recorder")) reg.load_directory(TETHER_PLUGIN_DIR);
+  tether::Diagnostics d;
+  tether::GraphDesc g;
+  g.add_node("src", "rt_paced_targets");
+  g.add_node("rec", "mcap_recorder").params["path"] = YAML::Node(path);
+  g.nodes.back().params["topics"] = YAML::Node("/target");
+  g.add_edge("src.target", "rec.in0");
+  auto graph = tether::build_graph(g, reg, d);
+  if (!graph) {
+    std::fprintf(stderr, "%s\n", d.format().c_str());
+    return 2;
+  }
+  tether::Runtime rt(*graph);
+  tether::install_signal_handlers(&rt);
+  tether::RunResult r = rt.run(tether::RunOptions{});
+  tether::install_signal_handlers(nullptr);
+  if (!r.ok) std::fprintf(stderr, "%s\n", r.error.c_str());
+  return r.exit_code();
+}

@@ -1,0 +1,108 @@
+// Crash safety: a recording process killed with SIGKILL leaves every message written before the
+// kill readable; one interrupted with SIGINT closes its log completely.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "mcap_reader.hpp"
+#include "packet_codec.hpp"
+#include "test_files.hpp"
+
+using namespace tether::record;
+
+namespace {
+
+const std::string kChild = std::string(TETHER_BINARY_DIR) + "/tests/record_crash_child";
+
+pid_t spawn(const std::string& mode, const std::string& path) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl(kChild.c_str(), kChild.c_str(), mode.c_str(), path.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Messages readable in the log once at least `n` are there (0 after a timeout).
+size_t wait_for_messages(const std::string& path, size_t n, pid_t child) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (::waitpid(child, &status, WNOHANG) == child) {
+      ADD_FAILURE() << "child ended early with status " << status;
+      return 0;
+    }
+    try {
+      McapReader r(path);
+      if (r.messages().size() >= n) return r.messages().size();
+    } catch (const McapError&) {  // not created yet
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return 0;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+// Every message of the log decodes as a Target with ids 0, 1, 2... (nothing lost, nothing torn).
+void expect_intact_targets(const McapReader& r) {
+  for (size_t i = 0; i < r.messages().size(); ++i) {
+    const tether::Packet p = decode_packet("Target", r.read_data(r.messages()[i]), 0);
+    ASSERT_EQ(p.as<tether::Target>()->id, static_cast<int>(i));
+  }
+}
+
+}  // namespace
+
+TEST(CrashSafety, WriterKilledWithSigkillKeepsEveryMessageWrittenBefore) {
+  const std::string path = rtest::temp_path("killed_writer.mcap");
+  const pid_t pid = spawn("writer", path);
+  ASSERT_GT(pid, 0);
+  const size_t seen = wait_for_messages(path, 50, pid);
+  ::kill(pid, SIGKILL);
+  const int status = wait_exit(pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
+  ASSERT_GE(seen, 50u);
+  McapReader r(path);
+  EXPECT_FALSE(r.status().complete);
+  EXPECT_GE(r.messages().size(), seen);
+  EXPECT_NE(r.status().describe(r.messages().size()).find("truncated log: read "), std::string::npos);
+  expect_intact_targets(r);
+}
+
+TEST(CrashSafety, GraphKilledWithSigkillKeepsEveryMessageRecordedBefore) {
+  const std::string path = rtest::temp_path("killed_graph.mcap");
+  const pid_t pid = spawn("graph", path);
+  ASSERT_GT(pid, 0);
+  const size_t seen = wait_for_messages(path, 50, pid);
+  ::kill(pid, SIGKILL);
+  wait_exit(pid);
+  ASSERT_GE(seen, 50u);
+  McapReader r(path);
+  EXPECT_FALSE(r.status().complete);
+  EXPECT_GE(r.messages().size(), seen);
+  expect_intact_targets(r);
+}
+
+TEST(CrashSafety, GraphInterruptedWithSigintClosesItsLog) {
+  const std::string path = rtest::temp_path("interrupted_graph.mcap");
+  const pid_t pid = spawn("graph", path);
+  ASSERT_GT(pid, 0);
+  const size_t seen = wait_for_messages(path, 50, pid);
+  ::kill(pid, SIGINT);
+  const int status = wait_exit(pid);
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 130);  // interrupted, not failed
+  McapReader r(path);
+  EXPECT_TRUE(r.status().complete) << r.status().problem;
+  EXPECT_GE(r.messages().size(), seen);
+  expect_intact_targets(r);
+}

@@ -1,0 +1,131 @@
+// Our logs read by a reader no one here wrote: @mcap/core, the reference TypeScript reader,
+// on the machine's Node.js. npm installs it into the build folder on first use.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "mcap_reader.hpp"
+#include "record_test_nodes.hpp"
+#include "test_files.hpp"
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kNpmDir = std::string(TETHER_BINARY_DIR) + "/record-npm";
+const std::string kScript = std::string(TETHER_SOURCE_DIR) + "/tests/record/mcap_core_check.js";
+
+struct Shell {
+  int status;
+  std::string out;
+};
+Shell sh(const std::string& cmd) {
+  Shell r{-1, ""};
+  std::unique_ptr<FILE, int (*)(FILE*)> p(::popen((cmd + " 2>&1").c_str(), "r"), ::pclose);
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p.get())) > 0) r.out.append(buf.data(), n);
+  r.status = ::pclose(p.release());
+  return r;
+}
+
+// Empty when @mcap/core is ready, else why it is not (node or the npm registry unreachable).
+std::string ensure_mcap_core() {
+  if (fs::exists(kNpmDir + "/node_modules/@mcap/core/package.json")) return "";
+  if (sh("node --version").status != 0) return "node is not installed";
+  fs::create_directories(kNpmDir);
+  // flock: test cases may run in parallel and must not install twice at once.
+  const Shell s = sh("cd '" + kNpmDir + "' && flock install.lock sh -c '[ -e node_modules/@mcap/core/package.json ] || "
+                     "timeout 300 npm install --no-audit --no-fund --no-save --loglevel=error @mcap/core@2'");
+  if (s.status != 0 || !fs::exists(kNpmDir + "/node_modules/@mcap/core/package.json"))
+    return "npm could not install @mcap/core (registry unreachable?): " + s.out;
+  return "";
+}
+
+json check_with_mcap_core(const std::string& path) {
+  const Shell s = sh("NODE_PATH='" + kNpmDir + "/node_modules' node '" + kScript + "' '" + path + "'");
+  // The script's report is its last line.
+  std::string text = s.out;
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  const std::string last = text.substr(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+  try {
+    return json::parse(last);
+  } catch (const json::exception&) {
+    ADD_FAILURE() << "mcap_core_check.js printed no JSON report:\n" << s.out;
+    return json{{"errors", {"no report"}}, {"done", false}, {"total", -1}};
+  }
+}
+
+void record(const std::string& path, const std::string& format, int frames) {
+  rtest::script() = rtest::make_script(frames);
+  rtest::fail_after() = -1;
+  std::string yaml =
+      "nodes:\n  src: {plugin: rt_script_source}\n  rec: {plugin: mcap_recorder, params: {path: '" +
+      path + "', image_format: " + format +
+      ", topics: '/camera,/depth,/target,/window,/estimate,/velocity,/pantilt,/odometry'}}\nedges:\n";
+  for (int p = 0; p < rtest::kPorts; ++p)
+    yaml += std::string("  - src.") + rtest::port_name(p) + " -> rec.in" + std::to_string(p) + "\n";
+  std::string err;
+  ASSERT_TRUE(rtest::run_graph_yaml(yaml, true, &err)) << err;
+}
+
+}  // namespace
+
+class McapCoreReader : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(McapCoreReader, ReadsEveryRecordAndMessageOfOurLog) {
+  const std::string why = ensure_mcap_core();
+  if (!why.empty()) GTEST_SKIP() << why;
+  const std::string path = rtest::temp_path("core_" + GetParam() + ".mcap");
+  record(path, GetParam(), 8);
+  const tether::record::McapReader ours(path);
+  ASSERT_TRUE(ours.status().complete);
+
+  const json out = check_with_mcap_core(path);
+  EXPECT_TRUE(out["errors"].empty()) << out.dump(2);
+  EXPECT_TRUE(out["done"].get<bool>()) << out.dump(2);
+  EXPECT_EQ(out["total"], ours.messages().size());
+  EXPECT_EQ(out["records"]["Header"], 1);
+  EXPECT_EQ(out["records"]["Footer"], 1);
+  EXPECT_EQ(out["records"]["DataEnd"], 1);
+  EXPECT_EQ(out["records"]["Message"], ours.messages().size());
+  // Schemas and channels appear in the data section and again in the summary.
+  EXPECT_EQ(out["records"]["Schema"], 2 * ours.schemas().size());
+  EXPECT_EQ(out["records"]["Channel"], 2 * ours.channels().size());
+  const bool raw = GetParam() == "raw";
+  EXPECT_EQ(out["images"], raw ? 0 : 8);
+  EXPECT_EQ(out["raw_images"], (raw ? 8 : 0) + 2);  // + depth frames 0 and 4
+  std::map<std::string, size_t> counts;
+  for (const auto& m : ours.messages()) ++counts[ours.channels().at(m.channel_id).topic];
+  for (const auto& [topic, n] : counts) {
+    EXPECT_EQ(out["messages"][topic], n) << topic;
+    EXPECT_EQ(out["statistics"]["channelMessageCounts"][topic], n) << topic;
+  }
+  EXPECT_EQ(out["statistics"]["messageCount"], ours.messages().size());
+  EXPECT_EQ(out["statistics"]["messageStartTime"], std::to_string(ours.messages().front().log_time));
+  EXPECT_EQ(out["library"], "tether-record");
+}
+
+INSTANTIATE_TEST_SUITE_P(ImageFormats, McapCoreReader, ::testing::Values("jpeg", "png", "raw"));
+
+TEST(McapCoreReaderTruncated, ReadsTheSameReadablePrefixAsOurReader) {
+  const std::string why = ensure_mcap_core();
+  if (!why.empty()) GTEST_SKIP() << why;
+  const std::string path = rtest::temp_path("core_full.mcap");
+  record(path, "png", 6);
+  const std::string bytes = rtest::slurp(path);
+  for (double frac : {0.3, 0.6, 0.95}) {
+    const std::string cut = rtest::temp_path("core_cut.mcap");
+    rtest::spit(cut, bytes.substr(0, static_cast<size_t>(bytes.size() * frac)));
+    const tether::record::McapReader ours(cut);
+    const json out = check_with_mcap_core(cut);
+    EXPECT_FALSE(out["done"].get<bool>());
+    EXPECT_EQ(out["total"], ours.messages().size()) << "cut at " << frac;
+  }
+}
