@@ -42,6 +42,23 @@ GaussianColourModel fit(const std::vector<Eigen::Vector2d>& v) {
   return st.model();
 }
 
+// Median and MAD: a start that the part's majority colour decides, not its outliers.
+GaussianColourModel robust_start(const std::vector<Eigen::Vector2d>& v) {
+  GaussianColourModel m;
+  for (int k = 0; k < 2; ++k) {
+    std::vector<double> c(v.size());
+    for (size_t i = 0; i < v.size(); ++i) c[i] = v[i](k);
+    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+    const double med = c[c.size() / 2];
+    for (double& x : c) x = std::abs(x - med);
+    std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+    const double sd = 1.4826 * c[c.size() / 2];
+    m.mu(k) = med;
+    m.Sigma(k, k) = sd * sd + 1e-5;
+  }
+  return m;
+}
+
 }  // namespace
 
 int accumulate_rg(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& region,
@@ -120,7 +137,7 @@ ColourModelPair fit_models_from_box(const cv::Mat& bgr, const cv::Rect2d& person
                                   std::to_string(v.size()) + " chromatic pixels in the " +
                                   names[k] + " part of the box; the achromatic criterion "
                                   "rejects the rest (too dark, too bright or grey)");
-    GaussianColourModel m = fit(v);
+    GaussianColourModel m = robust_start(v);
     // Refit on the typical samples: the parts also hold hair, background and shadows.
     for (int it = 0; it < layout.refits; ++it) {
       std::vector<Eigen::Vector2d> kept;

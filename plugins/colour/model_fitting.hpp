@@ -24,7 +24,7 @@ struct BoxLayout {
   double background_d2 = 4.6;  ///< part pixels within this d^2 of the surrounding colours are dropped
   double background_accept = 0.05;  ///< thresholds accept at most this share of surrounding pixels
   double min_threshold_d2 = 0.5;    ///< ... but never tighter than this d^2
-  int refits = 2;
+  int refits = 3;
 };
 
 /// Head and torso regions of `person_box` (clipped to the image) for `layout`.

@@ -16,8 +16,8 @@ RgLut::RgLut(const AchromaticCriterion& c) : criterion_(c), chromatic_(kRgCells,
   for (int sum = 0; sum <= 3 * 255; ++sum) {
     const double I = intensity_1_100(sum);
     const bool achromatic = sum == 0 || I >= c.intensity_high || I <= c.intensity_low;
-    // Rounded so that a channel equal to the sum maps to kRgBins (clamped to the last bin).
-    scale_[sum] = achromatic ? 0u : static_cast<uint32_t>(std::lround(kRgBins * 65536.0 / sum));
+    // Rounded up so that exact fractions (r = 1/2) land in their own bin, not the one below.
+    scale_[sum] = achromatic ? 0u : static_cast<uint32_t>(std::ceil(kRgBins * 65536.0 / sum));
   }
   for (int rb = 0; rb < kRgBins; ++rb)
     for (int gb = 0; gb < kRgBins; ++gb) {
