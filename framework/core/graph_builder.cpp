@@ -161,6 +161,9 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
   std::map<std::pair<int, int>, const EdgeDesc*> input_taken;
   std::vector<std::string> node_names;
   for (const auto& n : desc.nodes) node_names.push_back(n.name);
+  // Inputs that some edge names, even one that failed: not also reported as unconnected.
+  std::set<std::pair<std::string, std::string>> named_inputs;
+  for (const auto& ed : desc.edges) named_inputs.insert({ed.to_node, ed.to_port});
   for (const auto& ed : desc.edges) {
     std::string label = "edge '" + ed.from_node + "." + ed.from_port + " -> " + ed.to_node + "." +
                         ed.to_port + "'";
@@ -224,7 +227,8 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
     bool any_trigger = false;
     for (size_t p = 0; p < gn.spec.inputs().size(); ++p) {
       const auto& port = gn.spec.inputs()[p];
-      bool connected = input_taken.count({static_cast<int>(n), static_cast<int>(p)}) != 0;
+      bool connected = input_taken.count({static_cast<int>(n), static_cast<int>(p)}) != 0 ||
+                       named_inputs.count({gn.desc.name, port.name}) != 0;
       if (port.required && !connected)
         diags.error(gn.desc.where, "node '" + gn.desc.name + "': required input '" + port.name +
                                        "' (" + port.type + ") is not connected; add an edge " +
@@ -325,6 +329,16 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
 
   if (diags.items().size() != errors_before) return nullptr;
   return g;
+}
+
+std::unique_ptr<Graph> load_graph(const std::string& path, const std::vector<std::string>& overrides,
+                                  const PluginRegistry& registry, Diagnostics& diags) {
+  GraphDesc desc = load_graph_file(path, diags);
+  for (const auto& s : overrides) apply_override(desc, s, diags);
+  // A file that could not be read at all has nothing more to check.
+  if (!diags.ok() && desc.nodes.empty()) return nullptr;
+  auto g = build_graph(desc, registry, diags);
+  return diags.ok() ? std::move(g) : nullptr;
 }
 
 }  // namespace tether

@@ -25,11 +25,8 @@ void add_graph_args(CLI::App* c, GraphArgs& a) {
 std::unique_ptr<Graph> load_or_exit(const GraphArgs& a) {
   load_plugins();
   Diagnostics d;
-  GraphDesc desc = load_graph_file(a.file, d);
-  for (const auto& s : a.sets) apply_override(desc, s, d);
-  std::unique_ptr<Graph> g;
-  if (d.ok() || !desc.nodes.empty()) g = build_graph(desc, PluginRegistry::global(), d);
-  if (!d.ok()) {
+  auto g = load_graph(a.file, a.sets, PluginRegistry::global(), d);
+  if (!g) {
     std::cerr << d.format();
     std::cerr << d.items().size() << (d.items().size() == 1 ? " error" : " errors") << " in "
               << a.file << "\n";

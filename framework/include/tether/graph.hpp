@@ -86,6 +86,11 @@ class Graph {
   std::string to_dot() const;
 };
 
+/// What `tether check` does: reads the file, applies the `node.param=value` overrides and
+/// builds the graph. Returns null when anything is wrong; `diags` holds every problem.
+std::unique_ptr<Graph> load_graph(const std::string& path, const std::vector<std::string>& overrides,
+                                  const PluginRegistry& registry, Diagnostics& diags);
+
 /// Checks a description against the registry and builds it. Every problem is reported at once;
 /// returns null when there was any.
 std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& registry,

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.18)
+project(my_tether_plugins CXX)
+set(CMAKE_CXX_STANDARD 17)
+
+find_package(tether REQUIRED)      # -DCMAKE_PREFIX_PATH=<tether install prefix>
+tether_add_plugin(image_brightness SOURCES image_brightness.cpp LIBRARIES opencv_core)

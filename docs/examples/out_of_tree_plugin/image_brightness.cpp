@@ -1,0 +1,28 @@
+// Drops frames that are too dark to track in: forwards an image only when its mean grey
+// level is at least `min_level`.
+#include <opencv2/core.hpp>
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
+
+class ImageBrightness : public tether::Node {
+ public:
+  void declare(tether::Spec& s) override {
+    s.doc("Forwards images whose mean level is at least min_level.");
+    in_ = s.input<tether::Image>("image", "camera frame");
+    out_ = s.output<tether::Image>("image", "the frames bright enough");
+    s.param("min_level", 40.0, "darkest mean level kept (0-255)").range(0, 255);
+  }
+  void start(const tether::Params& p) override { min_level_ = p.get<double>("min_level"); }
+  void process(tether::Context& ctx) override {
+    auto img = ctx.get(in_);
+    cv::Scalar m = cv::mean(img->pixels);
+    if ((m[0] + m[1] + m[2]) / 3 >= min_level_) ctx.forward(out_, ctx.packet(in_));
+  }
+
+ private:
+  tether::Input<tether::Image> in_;
+  tether::Output<tether::Image> out_;
+  double min_level_ = 40;
+};
+
+TETHER_PLUGIN(ImageBrightness, "image_brightness")

@@ -1,0 +1,8 @@
+# expect: 3:1: error: unknown top-level key 'node'; did you mean 'nodes'? (allowed: include, nodes, edges, defaults, description)
+# expect: 5:30: error: unknown key 'param' in node 'count' (allowed: plugin, params, thread)
+node: {}
+nodes:
+  count: {plugin: t_counter, param: {count: 3}}
+  rec: {plugin: t_recorder}
+edges:
+  - count.value -> rec.value

@@ -1,0 +1,4 @@
+# expect: error: YAML syntax
+nodes:
+  a: {plugin: t_counter
+  b: {plugin: t_recorder}

@@ -1,0 +1,2 @@
+nodes:
+  count: {plugin: t_counter, params: {count: 5}}
