@@ -1,5 +1,5 @@
-// Checks made before a sink writes: the folder exists and the file can be created, so a bad
-// path fails at start with a clear message instead of after a long run.
+// Checks made before a sink writes: the folder exists (it is created when missing) and the
+// file can be created, so a bad path fails at start with a clear message, not after a run.
 #pragma once
 
 #include <filesystem>
@@ -9,16 +9,21 @@
 
 namespace tether::sinks {
 
-/// Throws std::runtime_error naming the path and the fix when `path` cannot be written.
+/// Creates the parent folder if needed; throws std::runtime_error naming the path and the
+/// fix when `path` cannot be written.
 inline void check_writable(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;
   if (path.empty()) throw std::runtime_error(what + ": param 'path' is empty; set a file name");
   const fs::path p(path);
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw std::runtime_error(what + " '" + path + "': folder '" + dir.string() +
-                             "' does not exist; create it or choose another path");
+  if (!fs::is_directory(dir, ec)) {
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+      throw std::runtime_error(what + " '" + path + "': folder '" + dir.string() +
+                               "' does not exist and cannot be created (" + ec.message() +
+                               "); choose another path");
+  }
   if (fs::is_directory(p, ec))
     throw std::runtime_error(what + " '" + path + "' is a folder; give a file name");
   const bool existed = fs::exists(p, ec);
