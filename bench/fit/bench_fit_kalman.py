@@ -1,0 +1,122 @@
+#!/usr/bin/python3
+"""Speed of `tether fit kalman` beside statsmodels' state-space MLE on the same data.
+
+Both fit the same model to the same simulated CSV: constant velocity, white acceleration q per
+axis, R diagonal, exact diffuse initial state, variable time steps and missed detections.
+statsmodels runs a custom MLEModel with time-varying transition and process noise (its
+UnobservedComponents cannot take variable steps). Times are wall clock per fit: the whole
+`tether` command (reading, fit, evaluation, plots), and statsmodels' model setup plus fit().
+
+  bench/fit/bench_fit_kalman.py [--tether build/bin/tether] [--samples 10000] [--runs 5]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+import statsmodels.api as sm
+
+
+class ConstantVelocity(sm.tsa.statespace.MLEModel):
+    """State [x, vx, y, vy]; x_{t+1} = A(dt_t) x_t + w_t, w_t ~ N(0, Q(dt_t)); z_t = C x_t + v_t."""
+
+    def __init__(self, z, t, start):
+        super().__init__(z, k_states=4, k_posdef=4, initialization="diffuse")
+        n = len(t)
+        dt = np.diff(t, append=t[-1] + np.median(np.diff(t)))
+        self["design"] = np.array([[1.0, 0, 0, 0], [0, 0, 1.0, 0]])
+        self["selection"] = np.eye(4)
+        A = np.zeros((4, 4, n))
+        A[0, 0] = A[1, 1] = A[2, 2] = A[3, 3] = 1.0
+        A[0, 1] = A[2, 3] = dt
+        self["transition"] = A
+        self._qx = np.zeros((4, 4, n))
+        self._qx[0, 0], self._qx[0, 1], self._qx[1, 0], self._qx[1, 1] = dt**3 / 3, dt**2 / 2, dt**2 / 2, dt
+        self._qy = np.zeros((4, 4, n))
+        self._qy[2:4, 2:4] = self._qx[0:2, 0:2]
+        self._start = start
+
+    @property
+    def param_names(self):
+        return ["log_qx", "log_qy", "log_rx", "log_ry"]
+
+    @property
+    def start_params(self):
+        return np.log(self._start)
+
+    def update(self, params, **kwargs):
+        params = super().update(params, **kwargs)
+        qx, qy, rx, ry = np.exp(params)
+        self["obs_cov"] = np.diag([rx, ry])
+        self["state_cov"] = qx * self._qx + qy * self._qy
+
+
+def read_csv(path):
+    t, z = [], []
+    with open(path) as f:
+        next(f)
+        for line in f:
+            _, ti, x, y = line.rstrip("\n").split(",")
+            t.append(float(ti))
+            z.append([float(x) if x else np.nan, float(y) if y else np.nan])
+    return np.array(t), np.array(z)
+
+
+def fit_statsmodels(path, start):
+    t0 = time.perf_counter()
+    t, z = read_csv(path)
+    model = ConstantVelocity(z, t, start)
+    res = model.fit(disp=False, maxiter=500)
+    seconds = time.perf_counter() - t0
+    est = np.exp(res.params)
+    return seconds, est, res.mle_retvals.get("converged", None)
+
+
+def fit_tether(exe, path, out):
+    t0 = time.perf_counter()
+    p = subprocess.run([exe, "fit", "kalman", path, "--out", out], capture_output=True, text=True)
+    seconds = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"tether fit kalman failed ({p.returncode}):\n{p.stderr}")
+    return seconds, json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--tether", default="build/bin/tether")
+    ap.add_argument("--samples", type=int, default=10000)
+    ap.add_argument("--runs", type=int, default=5, help="data sets (seeds), one fit each per tool")
+    ap.add_argument("--q", default="2000,1000")
+    ap.add_argument("--r", default="9,4")
+    a = ap.parse_args()
+    truth = np.array([float(v) for v in (a.q + "," + a.r).split(",")])
+    tt, ts, diffs = [], [], []
+    with tempfile.TemporaryDirectory() as d:
+        for seed in range(1, a.runs + 1):
+            csv = os.path.join(d, f"sim{seed}.csv")
+            subprocess.run([a.tether, "fit", "simulate", "--q", a.q, "--r", a.r, "--samples",
+                            str(a.samples), "--seed", str(seed), "--jitter", "0.2", "--miss",
+                            "0.05", "--out", csv], check=True, capture_output=True)
+            t_sec, j = fit_tether(a.tether, csv, os.path.join(d, f"sim{seed}.yaml"))
+            ours = np.array(j["q"] + j["r"])
+            # statsmodels starts at the truth: the most favourable start it can get.
+            s_sec, theirs, conv = fit_statsmodels(csv, truth)
+            tt.append(t_sec)
+            ts.append(s_sec)
+            diffs.append(np.max(np.abs(ours - theirs) / theirs))
+            print(f"seed {seed}: tether {t_sec:.3f} s q={ours[:2].round(2)} r={ours[2:].round(4)} | "
+                  f"statsmodels {s_sec:.3f} s q={theirs[:2].round(2)} r={theirs[2:].round(4)} "
+                  f"(converged {conv}) | max rel. difference {diffs[-1]:.2e}", flush=True)
+    mt, ms = statistics.median(tt), statistics.median(ts)
+    print(f"samples {a.samples}, runs {a.runs}: median tether {mt:.3f} s, median statsmodels "
+          f"{ms:.3f} s, ratio {ms / mt:.1f}x (goal >= 50x); estimates agree to "
+          f"{max(diffs):.1e} relative")
+
+
+if __name__ == "__main__":
+    main()

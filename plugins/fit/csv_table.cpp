@@ -1,0 +1,101 @@
+#include "csv_table.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "track_data.hpp"
+
+namespace tether::fit {
+namespace {
+
+std::string strip(const std::string& s) {
+  size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
+  return s.substr(b, e - b);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(strip(cell));
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+  return s;
+}
+
+}  // namespace
+
+bool parse_number(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
+
+CsvTable CsvTable::read(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open file");
+  CsvTable t;
+  t.path_ = path;
+  std::string line;
+  int n = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++n;
+    const std::string s = strip(line);
+    if (s.empty() || s[0] == '#') continue;
+    std::vector<std::string> cells = split(s);
+    if (!have_header) {
+      t.header_ = std::move(cells);
+      t.header_line_ = n;
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != t.header_.size())
+      throw InputError(path, n, "row has " + std::to_string(cells.size()) + " cells but the header (line " +
+                                    std::to_string(t.header_line_) + ") has " +
+                                    std::to_string(t.header_.size()) + ": " + join(t.header_));
+    t.rows_.push_back(std::move(cells));
+    t.lines_.push_back(n);
+  }
+  if (!have_header) throw InputError(path, 0, "empty file: expected a header line and data rows");
+  return t;
+}
+
+int CsvTable::column(const std::string& name) const {
+  for (size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+void CsvTable::require(const std::vector<std::string>& expected) const {
+  for (const std::string& name : expected)
+    if (column(name) < 0)
+      throw InputError(path_, header_line_,
+                       "missing column '" + name + "': expected a header with columns " +
+                           join(expected) + ", got " + join(header_));
+}
+
+double CsvTable::number(size_t row, int col) const {
+  double v = 0;
+  if (!parse_number(rows_[row][col], &v))
+    throw InputError(path_, lines_[row],
+                     "column '" + header_[col] + "': '" + rows_[row][col] +
+                         "' is not a finite number");
+  return v;
+}
+
+}  // namespace tether::fit

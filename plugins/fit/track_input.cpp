@@ -1,0 +1,40 @@
+// Picks the reader for each input file by its content, so users can mix formats freely.
+#include <cstring>
+#include <fstream>
+
+#include "track_readers.hpp"
+
+namespace tether::fit {
+
+TrackFormat sniff_track_format(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot open file");
+  char head[8] = {};
+  in.read(head, sizeof head);
+  static const unsigned char magic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+  if (in.gcount() == 8 && std::memcmp(head, magic, 8) == 0) return TrackFormat::Mcap;
+  in.clear();
+  in.seekg(0);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    return line.find(',') != std::string::npos ? TrackFormat::Csv : TrackFormat::Eth;
+  }
+  throw InputError(path, 0,
+                   "empty file: expected CSV 'track,t,x,y', ETH/UCY 'frame id x y' rows or an "
+                   "MCAP log");
+}
+
+TrackSet read_tracks(const std::vector<std::string>& paths, const InputOptions& options) {
+  TrackSet all;
+  for (const std::string& p : paths) {
+    switch (sniff_track_format(p)) {
+      case TrackFormat::Csv: all.append(read_track_csv(p)); break;
+      case TrackFormat::Eth: all.append(read_eth(p, options.eth)); break;
+      case TrackFormat::Mcap: all.append(read_track_log(p, options.log)); break;
+    }
+  }
+  return all;
+}
+
+}  // namespace tether::fit
