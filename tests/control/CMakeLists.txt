@@ -1,0 +1,2 @@
+tether_add_test(control_laws_test SOURCES control_laws_test.cpp LIBRARIES tether_control_laws)
+tether_add_test(control_nodes_test SOURCES control_nodes_test.cpp)

@@ -1,0 +1,153 @@
+// The shipped colour graphs, end to end on real data: graphs/colour_track_video.yaml on the
+// OTB Crossing sequence and on vtest.avi, graphs/colour_follow.yaml on vtest.avi.
+#include <gtest/gtest.h>
+#include <tether/graph.hpp>
+#include <tether/runtime.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+
+namespace fs = std::filesystem;
+using namespace tether;
+
+namespace {
+
+const std::string kData = TETHER_SHARED_DATA;
+const std::string kGraphs = std::string(TETHER_SOURCE_DIR) + "/graphs/";
+
+RunResult run_graph(const std::string& file, const std::vector<std::string>& sets) {
+  auto& reg = PluginRegistry::global();
+  reg.load_default();
+  Diagnostics d;
+  GraphDesc g = load_graph_file(kGraphs + file, d);
+  for (const auto& s : sets) apply_override(g, s, d);
+  auto graph = d.ok() ? build_graph(g, reg, d) : nullptr;
+  RunResult r;
+  if (!graph) {
+    r.ok = false;
+    r.error = d.format();
+    return r;
+  }
+  Runtime rt(*graph);
+  RunOptions o;
+  o.deterministic = true;
+  return rt.run(o);
+}
+
+struct CsvRow {
+  int present;
+  double cx, cy, bx, by, bw, bh;
+};
+
+std::vector<CsvRow> read_targets(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::vector<CsvRow> rows;
+  while (std::getline(in, line)) {
+    CsvRow r{};
+    double frame, stamp, area;
+    std::sscanf(line.c_str(), "%lf,%lf,%d,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &frame, &stamp,
+                &r.present, &r.cx, &r.cy, &area, &r.bx, &r.by, &r.bw, &r.bh);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+int video_frames(const fs::path& p) {
+  cv::VideoCapture cap(p.string());
+  int n = 0;
+  cv::Mat f;
+  while (cap.read(f)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(ColourGraphs, TrackVideoGraphRunsOnCrossingAndSmoothsTheDetections) {
+  // The graph file, plus a CSV of the raw detections beside the filtered ones.
+  const fs::path out = fs::temp_directory_path() / "tether_colour_graph_crossing";
+  fs::remove_all(out);
+  auto& reg = PluginRegistry::global();
+  reg.load_default();
+  Diagnostics d;
+  GraphDesc g = load_graph_file(kGraphs + "colour_track_video.yaml", d);
+  for (const std::string s : {"src.path=" + kData + "/otb/Crossing/img/%04d.jpg",
+                              std::string("det.init_box=[205, 151, 17, 50]"),
+                              "overlay.path=" + (out / "overlay.avi").string(),
+                              "csv.path=" + (out / "targets.csv").string()})
+    apply_override(g, s, d);
+  g.add_node("raw", "target_csv_writer").params["path"] = YAML::Node((out / "raw.csv").string());
+  g.add_edge("det.target", "raw.target");
+  auto graph = build_graph(g, reg, d);
+  ASSERT_TRUE(graph) << d.format();
+  Runtime rt(*graph);
+  RunOptions o;
+  o.deterministic = true;
+  auto r = rt.run(o);
+  ASSERT_TRUE(r.ok) << r.error;
+
+  const auto kf = read_targets(out / "targets.csv"), det = read_targets(out / "raw.csv");
+  ASSERT_EQ(kf.size(), 120u);
+  ASSERT_EQ(det.size(), 120u);
+  EXPECT_EQ(video_frames(out / "overlay.avi"), 120);
+  // Wherever three consecutive frames were detected, the filtered centre moves less
+  // erratically (second differences) than the raw one.
+  double raw_jerk = 0, kf_jerk = 0;
+  int triples = 0;
+  for (size_t i = 2; i < det.size(); ++i) {
+    if (!(det[i].present && det[i - 1].present && det[i - 2].present)) continue;
+    auto dd = [](double a, double b, double c) { return (a - 2 * b + c) * (a - 2 * b + c); };
+    raw_jerk += dd(det[i].cx, det[i - 1].cx, det[i - 2].cx) + dd(det[i].cy, det[i - 1].cy, det[i - 2].cy);
+    kf_jerk += dd(kf[i].cx, kf[i - 1].cx, kf[i - 2].cx) + dd(kf[i].cy, kf[i - 1].cy, kf[i - 2].cy);
+    ++triples;
+  }
+  ASSERT_GT(triples, 5);
+  EXPECT_LT(kf_jerk, raw_jerk);
+  // Every detected frame gives a filtered target; misses are bridged for a few frames only.
+  for (size_t i = 0; i < det.size(); ++i)
+    if (det[i].present) EXPECT_TRUE(kf[i].present) << "frame " << i + 1;
+}
+
+TEST(ColourGraphs, TrackVideoGraphRunsOnTheSampleVideo) {
+  const fs::path out = fs::temp_directory_path() / "tether_colour_graph_vtest";
+  fs::remove_all(out);
+  auto r = run_graph("colour_track_video.yaml",
+                     {"src.max_frames=40", "overlay.path=" + (out / "overlay.avi").string(),
+                      "csv.path=" + (out / "targets.csv").string()});
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(read_targets(out / "targets.csv").size(), 40u);
+  EXPECT_EQ(video_frames(out / "overlay.avi"), 40);
+}
+
+TEST(ColourGraphs, FollowGraphValidatesAndCommandsOnTheSampleVideo) {
+  const fs::path out = fs::temp_directory_path() / "tether_colour_follow";
+  fs::create_directories(out);
+  auto r = run_graph("colour_follow.yaml",
+                     {"cam.path=" + kData + "/video/vtest.avi", "cam.device=-1", "cam.width=0",
+                      "cam.height=0", "cam.fps=0", "cam.realtime=false", "cam.max_frames=30",
+                      "det.init_box=[253, 220, 30, 88]",
+                      "head_driver.path=" + (out / "head.csv").string(),
+                      "base_driver.path=" + (out / "base.csv").string()});
+  ASSERT_TRUE(r.ok) << r.error;
+  auto count = [](const fs::path& p, const char* type) {
+    std::ifstream in(p);
+    int n = 0;
+    for (std::string l; std::getline(in, l);) n += l.find(type) != std::string::npos;
+    return n;
+  };
+  EXPECT_EQ(count(out / "head.csv", ",pan_tilt,"), 30);
+  EXPECT_EQ(count(out / "base.csv", ",velocity,"), 60);  // the mux fires on each input
+}
+
+TEST(ColourGraphs, MissingKalmanModelFileIsAClearError) {
+  auto r = run_graph("colour_track_video.yaml",
+                     {"src.max_frames=2", "kf.model_file=/nonexistent/kalman.yaml",
+                      "overlay.path=/tmp/tether_x.avi", "csv.path=/tmp/tether_x.csv"});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("/nonexistent/kalman.yaml"), std::string::npos) << r.error;
+  r = run_graph("colour_track_video.yaml", {"kf.window_scale=wide"});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("window_scale"), std::string::npos) << r.error;
+}

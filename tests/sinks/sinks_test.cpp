@@ -1,0 +1,94 @@
+// overlay_video_writer and target_csv_writer on real frames (the OTB Crossing sequence).
+#include <gtest/gtest.h>
+#include <tether/graph.hpp>
+#include <tether/runtime.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+
+namespace fs = std::filesystem;
+using namespace tether;
+
+namespace {
+
+const std::string kCrossing = std::string(TETHER_SHARED_DATA) + "/otb/Crossing";
+
+/// otb_source (its truth as the target) -> overlay + CSV, first `frames` frames.
+RunResult record(const std::string& video, const std::string& csv, int frames,
+                 std::string* diags = nullptr) {
+  auto& reg = PluginRegistry::global();
+  reg.load_default();
+  GraphDesc g;
+  auto& src = g.add_node("src", "otb_source");
+  src.params["path"] = YAML::Node(kCrossing);
+  src.params["max_frames"] = YAML::Node(frames);
+  g.add_node("overlay", "overlay_video_writer").params["path"] = YAML::Node(video);
+  g.add_node("csv", "target_csv_writer").params["path"] = YAML::Node(csv);
+  g.add_edge("src.image", "overlay.image");
+  g.add_edge("src.truth", "overlay.target");
+  g.add_edge("src.truth", "csv.target");
+  Diagnostics d;
+  auto graph = build_graph(g, reg, d);
+  if (!graph) {
+    if (diags) *diags = d.format();
+    RunResult r;
+    r.ok = false;
+    r.error = d.format();
+    return r;
+  }
+  Runtime rt(*graph);
+  RunOptions o;
+  o.deterministic = true;
+  return rt.run(o);
+}
+
+}  // namespace
+
+TEST(Sinks, OverlayVideoAndCsvHoldEveryFrame) {
+  const fs::path dir = fs::temp_directory_path() / "tether_sinks_test" / "nested";
+  fs::remove_all(dir.parent_path());
+  const std::string video = (dir / "overlay.avi").string(), csv = (dir / "targets.csv").string();
+  auto r = record(video, csv, 12);
+  ASSERT_TRUE(r.ok) << r.error;
+
+  cv::VideoCapture cap(video);
+  ASSERT_TRUE(cap.isOpened());
+  int n = 0;
+  cv::Mat f, first;
+  while (cap.read(f)) {
+    if (n == 0) first = f.clone();
+    ++n;
+  }
+  EXPECT_EQ(n, 12);
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(first.cols, 360);
+  EXPECT_EQ(first.rows, 240);
+  // The target box of frame 1 (205,151,17,50) is drawn green on its left edge.
+  const cv::Vec3b px = first.at<cv::Vec3b>(175, 205);
+  EXPECT_GT(px[1], 150);
+  EXPECT_LT(px[2], 100);
+
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("frame,stamp_s,present,cx,cy,area,box_x", 0), 0u);
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 12u);
+  EXPECT_EQ(rows[0].rfind("1,0.000000,1,213.500,176.000,", 0), 0u) << rows[0];
+}
+
+TEST(Sinks, UnwritablePathsAreClearErrors) {
+  auto r = record("/proc/tether/x.avi", "/tmp/tether_ok.csv", 2);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("/proc/tether"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("cannot be created"), std::string::npos) << r.error;
+
+  r = record("/tmp/tether_ok.avi", fs::temp_directory_path().string(), 2);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("is a folder"), std::string::npos) << r.error;
+
+  r = record("/tmp/tether_ok.avi", "", 2);
+  EXPECT_FALSE(r.ok);  // required path
+}
