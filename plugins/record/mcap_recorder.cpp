@@ -4,6 +4,7 @@
 // once, so a kill or crash keeps everything written before; stop() (normal end, SIGINT, or a
 // failure elsewhere) adds the summary and footer.
 #include <array>
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -27,7 +28,7 @@ class McapRecorder : public Node {
                                 " of `topics`")
                    .optional();
     s.sync(SyncPolicy::Any);
-    s.param("path", "", "log file to write (.mcap); overwritten").required();
+    s.param("path", "", "log file to write (.mcap); overwritten, folders created").required();
     s.param("topics", "",
             "comma-separated topic names for in0, in1, ... (missing or empty: /in0, /in1...)");
     s.param("image_format", "jpeg", "how images are stored: jpeg, png (lossless) or raw")
@@ -46,7 +47,10 @@ class McapRecorder : public Node {
     McapWriterOptions o;
     o.flush_each_message = p.get<bool>("flush");
     channel_.fill(-1);
-    writer_ = std::make_unique<McapWriter>(p.get<std::string>("path"), o);
+    const std::filesystem::path path = p.get<std::string>("path");
+    std::error_code ec;  // a folder that cannot be made is reported by the writer's open
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+    writer_ = std::make_unique<McapWriter>(path.string(), o);
   }
 
   void process(Context& ctx) override {

@@ -12,6 +12,10 @@
 #include "mcap_writer.hpp"
 #include "test_files.hpp"
 
+#ifdef TETHER_RECORD_HAVE_ZSTD
+#include <zstd.h>
+#endif
+
 using namespace tether::record;
 using rtest::slurp;
 using rtest::spit;
@@ -199,4 +203,84 @@ TEST(ReadChannel, GivesDecodedJsonInTimeOrderAndListsTopicsWhenMissing) {
   } catch (const McapError& e) {
     EXPECT_NE(std::string(e.what()).find("/measurement, /filtered"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+// A log as another writer makes it: records inside one chunk (compressed or not), message
+// indexes after it, a DataEnd without CRC and an empty summary.
+std::string chunked_log(const std::string& compression, int messages) {
+  using namespace tether::record::mcap;
+  RecordBuilder inner_schema, inner_channel;
+  inner_schema.u16(1);
+  inner_schema.str("tether.Target");
+  inner_schema.str("jsonschema");
+  inner_schema.str("{}");
+  inner_channel.u16(3);
+  inner_channel.u16(1);
+  inner_channel.str("/measurement");
+  inner_channel.str("json");
+  inner_channel.string_map({});
+  std::string records = inner_schema.record(kSchema) + inner_channel.record(kChannel);
+  for (int i = 0; i < messages; ++i) {
+    RecordBuilder m;
+    m.u16(3);
+    m.u32(i);
+    m.u64(100 + i);
+    m.u64(100 + i);
+    const std::string data = "{\"i\":" + std::to_string(i) + "}";
+    m.bytes(data.data(), data.size());
+    records += m.record(kMessage);
+  }
+  std::string stored = records;
+#ifdef TETHER_RECORD_HAVE_ZSTD
+  if (compression == "zstd") {
+    stored.resize(ZSTD_compressBound(records.size()));
+    stored.resize(ZSTD_compress(stored.data(), stored.size(), records.data(), records.size(), 3));
+  }
+#endif
+  RecordBuilder chunk;
+  chunk.u64(100);
+  chunk.u64(100 + messages - 1);
+  chunk.u64(records.size());
+  chunk.u32(crc32_update(0, records.data(), records.size()));
+  chunk.str(compression);
+  chunk.u64(stored.size());
+  chunk.bytes(stored.data(), stored.size());
+  RecordBuilder header, index, end, footer;
+  header.str("");
+  header.str("another writer");
+  index.u16(3);
+  index.u32(0);  // an empty message index: readers skip it
+  end.u32(0);
+  footer.u64(0);
+  footer.u64(0);
+  footer.u32(0);
+  const std::string magic(reinterpret_cast<const char*>(kMagic), kMagicSize);
+  return magic + header.record(kHeader) + chunk.record(kChunk) + index.record(kMessageIndex) +
+         end.record(kDataEnd) + footer.record(kFooter) + magic;
+}
+
+}  // namespace
+
+TEST(McapReader, ReadsChunkedLogsOfOtherWriters) {
+  std::vector<std::string> compressions = {""};
+#ifdef TETHER_RECORD_HAVE_ZSTD
+  compressions.push_back("zstd");
+#endif
+  for (const std::string& c : compressions) {
+    const std::string path = temp_path("chunked.mcap");
+    spit(path, chunked_log(c, 7));
+    McapReader r(path);
+    EXPECT_TRUE(r.status().complete) << c << ": " << r.status().problem;
+    ASSERT_EQ(r.messages().size(), 7u) << c;
+    const auto msgs = read_channel(path, "/measurement");
+    ASSERT_EQ(msgs.size(), 7u);
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(msgs[i].json["i"], i) << c;
+  }
+  const std::string path = temp_path("lz4.mcap");
+  spit(path, chunked_log("lz4", 3));
+  McapReader r(path);
+  EXPECT_FALSE(r.status().complete);
+  EXPECT_NE(r.status().problem.find("'lz4' is not supported"), std::string::npos) << r.status().problem;
 }

@@ -172,11 +172,19 @@ TEST(Recorder, UnrecordableTypesAndBadParamsAreClearErrors) {
       path + "', topics: '/a,/a'}}\nedges:\n  - src.target -> rec.in0\n", true, &err));
   EXPECT_NE(err.find("named twice"), std::string::npos) << err;
 
+  // Missing folders are created; a folder that cannot be (a file is in the way) is an error.
   rtest::script() = rtest::make_script(1);
+  const std::string nested = rtest::temp_path("new/folder/x.mcap");
+  EXPECT_TRUE(rtest::run_graph_yaml(
+      "nodes:\n  src: {plugin: rt_script_source}\n  rec: {plugin: mcap_recorder, params: {path: '" +
+      nested + "'}}\nedges:\n  - src.target -> rec.in0\n", true, &err)) << err;
+  EXPECT_TRUE(McapReader(nested).status().complete);
+  const std::string blocked = rtest::temp_path("a_file");
+  rtest::spit(blocked, "x");
   EXPECT_FALSE(rtest::run_graph_yaml(
-      "nodes:\n  src: {plugin: rt_script_source}\n  rec: {plugin: mcap_recorder, params: {path: "
-      "/nonexistent-dir/x.mcap}}\nedges:\n  - src.target -> rec.in0\n", true, &err));
-  EXPECT_NE(err.find("cannot create log '/nonexistent-dir/x.mcap'"), std::string::npos) << err;
+      "nodes:\n  src: {plugin: rt_script_source}\n  rec: {plugin: mcap_recorder, params: {path: '" +
+      blocked + "/x.mcap'}}\nedges:\n  - src.target -> rec.in0\n", true, &err));
+  EXPECT_NE(err.find("cannot create log '" + blocked + "/x.mcap'"), std::string::npos) << err;
 }
 
 TEST(Recorder, ANodeFailureLeavesACompleteLogOfWhatCameBefore) {
