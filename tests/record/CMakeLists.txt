@@ -1,6 +1,11 @@
 # Recording and replay: MCAP files, codecs, recorder/player graphs, crash safety, and the
 # reference reader @mcap/core (npm) on our logs.
 tether_add_test(record_file_test SOURCES mcap_file_test.cpp LIBRARIES tether_mcap)
+if(ZSTD_INCLUDE_DIR AND ZSTD_LIBRARY)  # found by plugins/record: build zstd chunks to read
+  target_compile_definitions(record_file_test PRIVATE TETHER_RECORD_HAVE_ZSTD)
+  target_include_directories(record_file_test PRIVATE ${ZSTD_INCLUDE_DIR})
+  target_link_libraries(record_file_test PRIVATE ${ZSTD_LIBRARY})
+endif()
 tether_add_test(record_codec_test SOURCES codec_test.cpp record_test_nodes.cpp LIBRARIES tether_mcap)
 tether_add_test(record_graph_test SOURCES recorder_player_test.cpp record_test_nodes.cpp
   LIBRARIES tether_mcap)
@@ -19,3 +24,12 @@ add_dependencies(record_crash_test record_crash_child tether_record)
 tether_add_test(record_mcap_core_test SOURCES mcap_core_reader_test.cpp record_test_nodes.cpp
   LIBRARIES tether_mcap)
 add_dependencies(record_mcap_core_test tether_record)
+
+# The shipped graphs (graphs/record_track_video.yaml, graphs/replay_kalman.yaml) on vtest.avi.
+tether_add_test(record_graphs_test SOURCES record_graphs_test.cpp LIBRARIES tether_mcap)
+add_dependencies(record_graphs_test tether_record video_source colour_person_detector
+  tether_kalman_cv tether_sinks)
+
+# `tether log info` through the real CLI binary.
+tether_add_test(record_log_info_test SOURCES log_info_test.cpp LIBRARIES tether_mcap)
+add_dependencies(record_log_info_test tether_cli)

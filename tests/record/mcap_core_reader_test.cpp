@@ -129,3 +129,33 @@ TEST(McapCoreReaderTruncated, ReadsTheSameReadablePrefixAsOurReader) {
     EXPECT_EQ(out["total"], ours.messages().size()) << "cut at " << frac;
   }
 }
+
+TEST(McapCoreWriter, OurReaderAndPlayerReadItsChunkedLogs) {
+  const std::string why = ensure_mcap_core();
+  if (!why.empty()) GTEST_SKIP() << why;
+  const std::string path = rtest::temp_path("written_by_mcap_core.mcap");
+  const std::string schema = std::string(TETHER_SOURCE_DIR) + "/plugins/record/schemas/tether/Target.json";
+  const Shell s = sh("NODE_PATH='" + kNpmDir + "/node_modules' node '" + std::string(TETHER_SOURCE_DIR) +
+                     "/tests/record/mcap_core_write.js' '" + path + "' '" + schema + "'");
+  ASSERT_EQ(s.status, 0) << s.out;
+  const tether::record::McapReader ours(path);
+  EXPECT_TRUE(ours.status().complete) << ours.status().problem;
+  EXPECT_EQ(ours.library(), "@mcap/core test");
+  ASSERT_EQ(ours.messages().size(), 50u);
+  // No tether_type metadata: the player types the channel by its schema name.
+  rtest::received().clear();
+  std::string err;
+  ASSERT_TRUE(rtest::run_graph_yaml("nodes:\n  play: {plugin: mcap_player, params: {path: '" + path +
+                                        "', rate: 0}}\n  col: {plugin: rt_collect}\nedges:\n"
+                                        "  - play.target -> col.target\n",
+                                    true, &err))
+      << err;
+  const auto& got = rtest::received()["col"];
+  ASSERT_EQ(got.size(), 50u);
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].stamp_ns, 1'000'000'000 + static_cast<int64_t>(i) * 40'000'000);
+    const auto t = got[i].packet.as<tether::Target>();
+    EXPECT_EQ(t->present, i % 7 != 3);
+    EXPECT_EQ(t->center.x, 100 + i * 0.5);
+  }
+}
