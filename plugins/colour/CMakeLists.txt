@@ -20,3 +20,12 @@ target_compile_options(tether_colour PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 
 tether_add_plugin(colour_person_detector SOURCES colour_person_detector_plugin.cpp
   LIBRARIES tether_colour)
+
+# `tether bench colour` times the node against OpenCV's KCF; the Kalman step uses the filters
+# family's model library (linked by name: that folder is configured after this one).
+tether_add_cli_command(SOURCES cmd_bench_colour.cpp
+  LIBRARIES tether_otb tether_kalman_model opencv_tracking opencv_videoio opencv_imgproc)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cmd_bench_colour.cpp
+  DIRECTORY ${PROJECT_SOURCE_DIR}
+  PROPERTIES COMPILE_DEFINITIONS TETHER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tether_add_cli_command(SOURCES cmd_colour_model.cpp LIBRARIES tether_colour opencv_imgcodecs)
