@@ -5,9 +5,10 @@
 # nodes stand in for the pan/tilt head and the base and print the commands.
 #
 #   tether run graphs/colour_follow.yaml --set cam.device=0 --set "det.init_box=[x,y,w,h]"
-#   # dry run on the sample video:
+#   # dry run on the sample video (at its own 768x576 size, where the box is):
 #   tether run graphs/colour_follow.yaml --set cam.path=../shared/data/video/vtest.avi \
-#     --set "det.init_box=[253,220,30,88]" --set cam.max_frames=100
+#     --set cam.width=0 --set cam.height=0 --set "det.init_box=[253,220,30,88]" \
+#     --set cam.max_frames=100
 description: camera in -> colour tracking -> pan/tilt and base velocity commands out
 nodes:
   cam:

@@ -3,6 +3,7 @@
 // precision/success plots; the last stdout line is the JSON summary.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -120,6 +121,7 @@ Run run_graph(const Args& a, const video::OtbSequence& seq, size_t frames) {
   for (double v : {b.x, b.y, b.width, b.height}) box.push_back(v);
   std::set<std::string> sinks{"overlay_video_writer", "target_csv_writer", "command_log",
                               "otb_source"};
+  std::vector<std::string> overlays;
   for (auto& n : g.nodes) {
     if (declares(n.plugin, "init_box")) {
       n.params["init_box"] = box;
@@ -128,9 +130,17 @@ Run run_graph(const Args& a, const video::OtbSequence& seq, size_t frames) {
     // Recordings of the graph go to the output folder, not where the graph file says.
     if (n.plugin == "overlay_video_writer")
       n.params["path"] = YAML::Node((fs::path(a.out) / (n.name + ".avi")).string());
+    if (n.plugin == "overlay_video_writer" &&
+        std::none_of(g.edges.begin(), g.edges.end(), [&](const EdgeDesc& e) {
+          return e.to_node == n.name && e.to_port == "truth";
+        }))
+      overlays.push_back(n.name);  // show the ground truth on the overlay too
     else if (n.plugin == "target_csv_writer" || n.plugin == "command_log")
       n.params["path"] = YAML::Node((fs::path(a.out) / (n.name + ".csv")).string());
   }
+
+  const std::string source_name = source->name;  // add_edge may move the nodes
+  for (const auto& o : overlays) g.add_edge(source_name + ".truth", o + ".truth");
 
   const std::string output = a.output.empty() ? default_output(g) : a.output;
   if (output.empty())
@@ -268,7 +278,7 @@ void eval(const Args& a) {
     if (has[i]) truth[i] = seq.truth[i];
   }
   std::vector<Scores> scores;
-  nlohmann::json results = nlohmann::json::array();
+  nlohmann::ordered_json results = nlohmann::ordered_json::array();
   for (const auto& r : runs) {
     scores.push_back(score(r.frames, truth, has));
     const Scores& s = scores.back();
@@ -280,7 +290,7 @@ void eval(const Args& a) {
                        {"frames_lost", s.frames_lost}});
   }
   write_outputs(a.out, seq, frames, runs, scores);
-  nlohmann::json summary{{"sequence", fs::path(seq.dir).filename().string()},
+  nlohmann::ordered_json summary{{"sequence", fs::path(seq.dir).filename().string()},
                          {"results", results}};
   std::ofstream(fs::path(a.out) / "results.json") << summary.dump(2) << "\n";
   spdlog::info("per-frame CSV, precision.png and success.png written to {}", a.out);
