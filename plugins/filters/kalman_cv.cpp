@@ -79,18 +79,20 @@ class KalmanCvNode : public Node {
     last_stamp_ = stamp;
     if (T > max_T_) kf_->reset();
 
+    // A detection with a non-finite centre is treated as a miss, never fed to the filter.
+    const bool seen = z->present && std::isfinite(z->center.x) && std::isfinite(z->center.y);
     bool used = false;
     if (kf_->initialized()) {
       kf_->predict(T);
       period_ = T;
-      if (z->present) {
+      if (seen) {
         const Eigen::Vector2d eta(z->center.x, z->center.y);
         if (gate_ <= 0 || kf_->innovation(eta).nis() <= gate_) {
           kf_->update(eta);
           used = true;
         }
       }
-    } else if (z->present) {
+    } else if (seen) {
       kf_->initialize({z->center.x, z->center.y}, v0_var_);
       period_ = default_T_;
       used = true;
@@ -138,11 +140,14 @@ class KalmanCvNode : public Node {
   // Where the person should be next frame: the box moved to the predicted centre, enlarged by
   // window_scale plus window_sigma predicted standard deviations (grows while coasting).
   Window predicted_window() const {
-    KalmanCv next = *kf_;
-    next.predict(period_);
-    const Eigen::Vector2d c = next.position();
-    const double sx = std::sqrt(std::max(0.0, next.P()(0, 0)));
-    const double sy = std::sqrt(std::max(0.0, next.P()(2, 2)));
+    // One step of eq. 7 ahead, with its covariance, without touching the filter.
+    const KalmanCvModel& m = kf_->model();
+    const Eigen::Matrix4d A = m.A(period_);
+    const Eigen::Vector4d x = A * kf_->x();
+    const Eigen::Matrix4d P = A * kf_->P() * A.transpose() + m.Q(period_);
+    const Eigen::Vector2d c(x(0), x(2));
+    const double sx = std::sqrt(std::max(0.0, P(0, 0)));
+    const double sy = std::sqrt(std::max(0.0, P(2, 2)));
     double bw = box_.width, bh = box_.height;
     if (bw <= 0 || bh <= 0) bw = bh = std::sqrt(std::max(area_, 1.0));
     const double w = std::max(min_window_, bw * window_scale_ + 2 * window_sigma_ * sx);

@@ -142,6 +142,17 @@ TEST(KalmanCvNode, UsesStampsForThePeriod) {
   }
 }
 
+TEST(KalmanCvNode, NonFiniteDetectionsAreMisses) {
+  script().clear();
+  for (int i = 0; i < 5; ++i) script().push_back({i * 33 * kMs, target_at(100, 100)});
+  script().push_back({5 * 33 * kMs, target_at(NAN, 100)});
+  auto o = run_filter({});
+  ASSERT_TRUE(o.result.ok) << o.result.error;
+  EXPECT_NEAR(o.targets.back().second.center.x, 100, 1);
+  EXPECT_TRUE(o.estimates.back().second.predicted_only);
+  EXPECT_TRUE(o.estimates.back().second.x.allFinite());
+}
+
 TEST(KalmanCvNode, RestartsAfterALongGap) {
   script().clear();
   script().push_back({0, target_at(10, 10)});
