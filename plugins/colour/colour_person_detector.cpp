@@ -170,7 +170,7 @@ Detection ColourPersonDetector::detect(const cv::Mat& bgr, const cv::Rect& windo
     face_cc_.measure(closed_face_);
     shirt_cc_.measure(closed_shirt_);
     person = select_person(face_cc_, shirt_cc_, pairs, mp.reference_face_area, config_.selection,
-                           prior, prior_sigma);
+                           prior, prior_sigma, mp.reference_shirt_area);
     d.dilation_rounds = round;
     if (person.found || round == config_.max_dilations) break;
     dilate3x3(dil_face_, dil_face_, scratch_);

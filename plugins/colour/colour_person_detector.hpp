@@ -19,7 +19,7 @@ struct DetectorConfig {
   AchromaticCriterion achromatic;
   double face_threshold = 0.1;   ///< min relative probability exp(-d^2/2) of a face pixel
   double shirt_threshold = 0.1;  ///< same for the shirt
-  int max_dilations = 4;         ///< rounds of dilation to make face and shirt touch
+  int max_dilations = 5;         ///< rounds of dilation to make face and shirt touch
   int min_window = 24;           ///< px: a search window is enlarged to at least this size
   SelectionRule selection;
   AdaptationRule adaptation;

@@ -28,7 +28,7 @@ class ColourPersonDetectorNode : public Node {
                                 "after `switch_after_lost` misses)");
     s.param("face_threshold", 0.1, "min relative probability exp(-d^2/2) of face pixels").range(0.001, 0.999);
     s.param("shirt_threshold", 0.1, "min relative probability of shirt pixels").range(0.001, 0.999);
-    s.param("max_dilations", 4, "dilation rounds allowed to make face and shirt touch").range(0, 32);
+    s.param("max_dilations", 5, "dilation rounds allowed to make face and shirt touch").range(0, 32);
     s.param("adapt", true, "adapt the models over time (eq. 4)");
     s.param("switch_after_lost", 10, "auto lighting: misses before trying the next pair").min(1);
     s.param("intensity_low", 10.0, "achromatic at or below this intensity (1..100)").range(0, 100);
@@ -36,7 +36,9 @@ class ColourPersonDetectorNode : public Node {
     s.param("saturation_min", 10.0, "achromatic at or below this saturation (1..180)").range(0, 180);
     s.param("min_face_area", 4.0, "px; smaller face candidates are ignored").min(0);
     s.param("face_area_min_ratio", 0.1, "face area / reference: lower bound").min(0);
-    s.param("face_area_max_ratio", 8.0, "face area / reference: upper bound").min(0);
+    s.param("face_area_max_ratio", 10.0, "face area / reference: upper bound").min(0);
+    s.param("shirt_area_min_ratio", 0.2, "shirt area / reference: lower bound").min(0);
+    s.param("shirt_area_max_ratio", 5.0, "shirt area / reference: upper bound").min(0);
     s.param("min_window", 24, "px: smallest search window").min(1);
     s.param("debug", false, "compute the debug image");
   }
@@ -55,6 +57,8 @@ class ColourPersonDetectorNode : public Node {
     config_.selection.min_face_area = p.get<double>("min_face_area");
     config_.selection.face_area_min_ratio = p.get<double>("face_area_min_ratio");
     config_.selection.face_area_max_ratio = p.get<double>("face_area_max_ratio");
+    config_.selection.shirt_area_min_ratio = p.get<double>("shirt_area_min_ratio");
+    config_.selection.shirt_area_max_ratio = p.get<double>("shirt_area_max_ratio");
     config_.min_window = p.get<int>("min_window");
     config_.debug = p.get<bool>("debug");
     init_box_ = p.get<std::vector<double>>("init_box");

@@ -35,11 +35,15 @@ std::vector<std::pair<int, int>> touching_pairs(const ConnectedComponents& face,
 }
 
 bool plausible_pair(const Component& f, const Component& s, double reference_face_area,
-                    const SelectionRule& rule) {
+                    const SelectionRule& rule, double reference_shirt_area) {
   if (f.area < rule.min_face_area || s.area <= 0) return false;
   if (reference_face_area > 0) {
     const double ratio = f.area / reference_face_area;
     if (ratio < rule.face_area_min_ratio || ratio > rule.face_area_max_ratio) return false;
+  }
+  if (reference_shirt_area > 0) {
+    const double ratio = s.area / reference_shirt_area;
+    if (ratio < rule.shirt_area_min_ratio || ratio > rule.shirt_area_max_ratio) return false;
   }
   const double shirt_ratio = static_cast<double>(s.area) / f.area;
   if (shirt_ratio < rule.shirt_face_min_ratio || shirt_ratio > rule.shirt_face_max_ratio)
@@ -53,13 +57,13 @@ bool plausible_pair(const Component& f, const Component& s, double reference_fac
 Person select_person(const ConnectedComponents& face, const ConnectedComponents& shirt,
                      const std::vector<std::pair<int, int>>& pairs, double reference_face_area,
                      const SelectionRule& rule, std::optional<cv::Point2d> prior,
-                     double prior_sigma) {
+                     double prior_sigma, double reference_shirt_area) {
   Person best;
   double best_total = 0;
   for (const auto& [fi, si] : pairs) {
     const Component& f = face.components()[fi];
     const Component& s = shirt.components()[si];
-    if (!plausible_pair(f, s, reference_face_area, rule)) continue;
+    if (!plausible_pair(f, s, reference_face_area, rule, reference_shirt_area)) continue;
     ++best.candidates;
     double score = 1;
     if (reference_face_area > 0) score *= std::exp(-std::abs(std::log(f.area / reference_face_area)));

@@ -14,7 +14,9 @@ namespace tether::colour {
 struct SelectionRule {
   double min_face_area = 4;           ///< px; smaller face candidates are noise
   double face_area_min_ratio = 0.1;   ///< face area / reference face area, when known
-  double face_area_max_ratio = 8.0;
+  double face_area_max_ratio = 10.0;
+  double shirt_area_min_ratio = 0.2;  ///< shirt area / reference shirt area, when known
+  double shirt_area_max_ratio = 5.0;
   double shirt_face_min_ratio = 0.5;  ///< shirt area / face area
   double shirt_face_max_ratio = 60.0;
   /// Horizontal alignment: |face.cx - shirt.cx| <= this * (shirt box width / 2 + face box
@@ -39,7 +41,7 @@ std::vector<std::pair<int, int>> touching_pairs(const ConnectedComponents& face,
 
 /// Whether a pair passes the rule (face above and aligned with shirt, plausible areas).
 bool plausible_pair(const Component& face, const Component& shirt, double reference_face_area,
-                    const SelectionRule& rule);
+                    const SelectionRule& rule, double reference_shirt_area = 0);
 
 /// Applies the rule to the touching pairs and keeps the best: the face area closest to the
 /// reference (log ratio) and, when `prior` is given, the face closest to it (Gaussian of
@@ -47,6 +49,6 @@ bool plausible_pair(const Component& face, const Component& shirt, double refere
 Person select_person(const ConnectedComponents& face, const ConnectedComponents& shirt,
                      const std::vector<std::pair<int, int>>& pairs, double reference_face_area,
                      const SelectionRule& rule, std::optional<cv::Point2d> prior = std::nullopt,
-                     double prior_sigma = 0);
+                     double prior_sigma = 0, double reference_shirt_area = 0);
 
 }  // namespace tether::colour

@@ -7,3 +7,5 @@ tether_add_test(colour_connected_components_test SOURCES connected_components_te
 tether_add_test(colour_person_selector_test SOURCES person_selector_test.cpp LIBRARIES tether_colour opencv_imgproc)
 tether_add_test(colour_model_adaptation_test SOURCES model_adaptation_test.cpp LIBRARIES tether_colour)
 tether_add_test(colour_model_fitting_test SOURCES model_fitting_test.cpp LIBRARIES tether_colour opencv_imgproc)
+tether_add_test(colour_detector_test SOURCES colour_person_detector_test.cpp
+  LIBRARIES tether_colour tether_otb opencv_imgproc)

@@ -22,7 +22,7 @@ inline void draw_person(cv::Mat& img, cv::Point2d head, int r, const SceneColour
 }
 
 inline cv::Rect2d person_box(cv::Point2d head, int r) {
-  return {head.x - 2 * r, head.y - r, 4.0 * r, 7.0 * r};
+  return {head.x - 2 * r, head.y - r, 4.0 * r, 8.0 * r};
 }
 
 inline cv::Mat scene(cv::Size size, const SceneColours& c, uint64_t seed = 1) {
