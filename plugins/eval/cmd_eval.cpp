@@ -241,8 +241,17 @@ void write_outputs(const fs::path& out, const video::OtbSequence& seq, size_t fr
   plot::save_png(success, (out / "success.png").string());
 }
 
+// Registered only when eval runs, so that `tether plugins` does not list this internal node.
+void register_collector() {
+  static const tether_plugin_record record{
+      TETHER_PLUGIN_ABI, kCollector, TETHER_VERSION, __FILE__,
+      []() -> void* { return static_cast<Node*>(new TargetCollector()); }};  // NOLINT: registry owns
+  if (!PluginRegistry::global().find(kCollector)) tether_register_plugin(&record);
+}
+
 void eval(const Args& a) {
   cli::load_plugins();
+  register_collector();
   video::OtbSequence seq;
   try {
     seq = video::OtbSequence::load(a.sequence);
@@ -299,8 +308,6 @@ void eval(const Args& a) {
 
 }  // namespace
 }  // namespace tether::eval
-
-TETHER_PLUGIN(tether::eval::TargetCollector, "__eval_collector")
 
 TETHER_CLI_COMMAND([](CLI::App& app) {
   auto a = std::make_shared<tether::eval::Args>();
