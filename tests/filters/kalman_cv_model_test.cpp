@@ -88,17 +88,22 @@ TEST(KalmanCv, PredictionExtrapolatesConstantVelocityByHand) {
 }
 
 TEST(KalmanCv, MissedDetectionsGrowTheCovariance) {
-  KalmanCv kf(model(1000.0, 4.0));
-  kf.initialize({0, 0}, 100);
-  for (int i = 0; i < 10; ++i) {
-    kf.predict(1.0 / 30);
-    kf.update({i * 3.0, 0});
-  }
-  double before = kf.P()(0, 0);
-  for (int miss = 0; miss < 5; ++miss) {
-    kf.predict(1.0 / 30);  // no update: predict only
-    EXPECT_GT(kf.P()(0, 0), before);
-    before = kf.P()(0, 0);
+  for (auto gain : {KalmanCv::Gain::Full, KalmanCv::Gain::SteadyState}) {
+    KalmanCv kf(model(1000.0, 4.0), gain);
+    kf.initialize({0, 0}, 100);
+    for (int i = 0; i < 10; ++i) {
+      kf.predict(1.0 / 30);
+      kf.update({i * 3.0, 0});
+    }
+    double before = kf.P()(0, 0);
+    for (int miss = 0; miss < 5; ++miss) {
+      kf.predict(1.0 / 30);  // no update: predict only
+      EXPECT_GT(kf.P()(0, 0), before);
+      before = kf.P()(0, 0);
+    }
+    // The next update shrinks it again.
+    kf.update({30, 0});
+    EXPECT_LT(kf.P()(0, 0), before);
   }
 }
 
