@@ -192,8 +192,10 @@ void McapReader::scan() {
     }
     const uint64_t record_start = pos;
     char prefix_bytes[kRecordPrefix];
+    // Past DataEnd every message has been read; only the index-like summary is missing.
+    const std::string where = in_summary ? " of the summary section (all messages were read)" : "";
     if (size - pos < kRecordPrefix) {
-      st.problem = "file ends inside a record" + at(pos);
+      st.problem = "file ends inside a record" + where + at(pos);
       return;
     }
     file_.read(prefix_bytes, kRecordPrefix);
@@ -201,7 +203,7 @@ void McapReader::scan() {
     const uint8_t op = prefix.u8("opcode");
     const uint64_t len = prefix.u64("length");
     if (len > size - pos - kRecordPrefix) {
-      st.problem = std::string("file ends inside a ") + opcode_name(op) + " record" +
+      st.problem = std::string("file ends inside a ") + opcode_name(op) + " record" + where +
                    at(pos) + " (" + std::to_string(len) + " bytes announced, " +
                    std::to_string(size - pos - kRecordPrefix) + " left)";
       return;
