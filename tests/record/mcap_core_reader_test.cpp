@@ -37,14 +37,17 @@ Shell sh(const std::string& cmd) {
 
 // Empty when @mcap/core is ready, else why it is not (node or the npm registry unreachable).
 std::string ensure_mcap_core() {
-  if (fs::exists(kNpmDir + "/node_modules/@mcap/core/package.json")) return "";
+  const std::string ready = "node_modules/@mcap/core/package.json";
+  const std::string ready2 = "node_modules/@foxglove/schemas/package.json";
+  if (fs::exists(kNpmDir + "/" + ready) && fs::exists(kNpmDir + "/" + ready2)) return "";
   if (sh("node --version").status != 0) return "node is not installed";
   fs::create_directories(kNpmDir);
   // flock: test cases may run in parallel and must not install twice at once.
-  const Shell s = sh("cd '" + kNpmDir + "' && flock install.lock sh -c '[ -e node_modules/@mcap/core/package.json ] || "
-                     "timeout 300 npm install --no-audit --no-fund --no-save --loglevel=error @mcap/core@2'");
-  if (s.status != 0 || !fs::exists(kNpmDir + "/node_modules/@mcap/core/package.json"))
-    return "npm could not install @mcap/core (registry unreachable?): " + s.out;
+  const Shell s = sh("cd '" + kNpmDir + "' && flock install.lock sh -c '[ -e " + ready + " ] && [ -e " +
+                     ready2 + " ] || timeout 300 npm install --no-audit --no-fund --no-save "
+                     "--loglevel=error @mcap/core@2 @foxglove/schemas@2.1.0'");
+  if (s.status != 0 || !fs::exists(kNpmDir + "/" + ready) || !fs::exists(kNpmDir + "/" + ready2))
+    return "npm could not install @mcap/core and @foxglove/schemas (registry unreachable?): " + s.out;
   return "";
 }
 
@@ -157,5 +160,19 @@ TEST(McapCoreWriter, OurReaderAndPlayerReadItsChunkedLogs) {
     const auto t = got[i].packet.as<tether::Target>();
     EXPECT_EQ(t->present, i % 7 != 3);
     EXPECT_EQ(t->center.x, 100 + i * 0.5);
+  }
+}
+
+TEST(FoxgloveSchemas, ShippedCopiesAreTheNpmPackagesSchemas) {
+  const std::string why = ensure_mcap_core();
+  if (!why.empty()) GTEST_SKIP() << why;
+  for (const char* name : {"CompressedImage", "RawImage", "Odometry"}) {
+    const Shell s = sh("NODE_PATH='" + kNpmDir + "/node_modules' node -e 'process.stdout.write("
+                       "JSON.stringify(require(\"@foxglove/schemas/jsonschema\")." + std::string(name) +
+                       ", null, 2) + \"\\n\")'");
+    ASSERT_EQ(s.status, 0) << s.out;
+    EXPECT_EQ(s.out, rtest::slurp(std::string(TETHER_SOURCE_DIR) + "/plugins/record/schemas/foxglove/" +
+                                  name + ".json"))
+        << name << " differs from @foxglove/schemas 2.1.0; run plugins/record/schemas/foxglove/update.sh";
   }
 }
