@@ -150,12 +150,15 @@ Detection ColourPersonDetector::detect(const cv::Mat& bgr, const cv::Rect& windo
   const ColourModelPair& mp = models_.pairs[pair_];
   std::optional<cv::Point2d> prior;
   double prior_sigma = 0;
-  if (windowed) {
-    prior = cv::Point2d(window.x + 0.5 * window.width, window.y + 0.5 * window.height);
-    prior_sigma = 0.5 * std::hypot(window.width, window.height);
-  } else if (have_last_) {
+  // Continuity: prefer the face nearest the last one. A window (centred on the predicted
+  // person, not on the face) only weakly prefers its centre.
+  if (have_last_) {
     prior = last_center_;
-    prior_sigma = 0.25 * std::hypot(bgr.cols, bgr.rows);
+    prior_sigma = windowed ? 0.5 * std::hypot(window.width, window.height)
+                           : 0.25 * std::hypot(bgr.cols, bgr.rows);
+  } else if (windowed) {
+    prior = cv::Point2d(window.x + 0.5 * window.width, window.y + 0.5 * window.height);
+    prior_sigma = std::hypot(window.width, window.height);
   }
   Person person;
   // Dilate until a face and a shirt candidate share a pixel; keep going (within the bound)

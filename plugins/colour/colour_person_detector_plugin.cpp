@@ -64,6 +64,7 @@ class ColourPersonDetectorNode : public Node {
     init_box_ = p.get<std::vector<double>>("init_box");
     const std::string file = p.get<std::string>("model_file");
     detector_.reset();
+    first_ = true;
     if (!init_box_.empty() && init_box_.size() != 4)
       throw std::invalid_argument("init_box must be [x, y, w, h], got " +
                                   std::to_string(init_box_.size()) + " numbers");
@@ -89,10 +90,15 @@ class ColourPersonDetectorNode : public Node {
       detector_ = std::make_unique<ColourPersonDetector>(config_, std::move(set));
     }
     cv::Rect search;
-    if (auto w = ctx.get(window_); w && !w->full_frame && w->box.area() > 0)
+    if (first_ && init_box_.size() == 4) {
+      // The box says where the person is: the first search is around it, not the whole frame.
+      search = cv::Rect(cvRound(init_box_[0] - init_box_[2] / 2), cvRound(init_box_[1] - init_box_[3] / 2),
+                        cvRound(2 * init_box_[2]), cvRound(2 * init_box_[3]));
+    } else if (auto w = ctx.get(window_); w && !w->full_frame && w->box.area() > 0)
       search = cv::Rect(cvRound(w->box.x), cvRound(w->box.y), cvRound(w->box.width),
                         cvRound(w->box.height));
     const Detection d = detector_->detect(bgr, search);
+    first_ = false;
     Target t;
     t.present = d.present;
     t.center = d.face_center;
@@ -118,6 +124,7 @@ class ColourPersonDetectorNode : public Node {
   Output<Image> debug_;
   DetectorConfig config_;
   std::vector<double> init_box_;
+  bool first_ = true;
   std::unique_ptr<ColourPersonDetector> detector_;
 };
 
