@@ -55,6 +55,7 @@ class McapPlayer : public Node {
     }
     if (!any_set) auto_select(chosen);
 
+    queue_.clear();
     std::map<uint16_t, int> port_of_channel;
     for (size_t i = 0; i < kPorts; ++i) {
       if (chosen[i].empty()) continue;
