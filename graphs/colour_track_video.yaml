@@ -21,7 +21,10 @@ nodes:
     params: {init_box: [253, 220, 30, 88]}
   kf:
     plugin: kalman_cv
-    params: {q: [2000, 2000], r: [9, 9], window_scale: 2.0, max_misses: 5}
+    # Chosen on OTB Crossing (the only sequence with ground truth here) over q 100..2000,
+    # window_scale 1.2..2, window_sigma 1..3; results there are sensitive to these (see
+    # docs/eval.md), so re-tune on your own footage.
+    params: {q: [200, 200], r: [9, 9], window_scale: 1.5, window_sigma: 3, max_misses: 5}
   overlay:
     plugin: overlay_video_writer
     params: {path: output/colour_track_overlay.avi, fps: 25}
