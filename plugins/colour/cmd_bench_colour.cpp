@@ -244,14 +244,16 @@ void run_bench(const BenchColourArgs& a) {
             << " windowed frames (person found in " << window_found << ")\n"
             << "KCF                 median " << kcf << " ms\n"
             << "KCF / colour        " << kcf / colour << "x\n";
-  nlohmann::ordered_json j;
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(std::round(v * 1e4) / 1e4) : nlohmann::json(); };
-  j["size"] = a.size;
-  j["colour_ms"] = num(colour);
-  j["colour_kalman_ms"] = num(median(kalman_ms));
-  j["colour_window_ms"] = num(median(window_ms));
-  j["kcf_ms"] = num(kcf);
-  std::cout << j.dump() << std::endl;
+  // The contract's layout: {"size": "WxH", "colour_ms": ..., ...} with ": " and ", ".
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string("null");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4f", v);
+    return std::string(b);
+  };
+  std::cout << "{\"size\": " << nlohmann::json(a.size).dump() << ", \"colour_ms\": " << num(colour)
+            << ", \"colour_kalman_ms\": " << num(median(kalman_ms)) << ", \"colour_window_ms\": "
+            << num(median(window_ms)) << ", \"kcf_ms\": " << num(kcf) << "}" << std::endl;
 }
 
 }  // namespace

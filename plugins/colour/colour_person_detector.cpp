@@ -48,6 +48,14 @@ void ColourPersonDetector::rebuild_tables() {
   face_table_.build(models_.pairs[pair_].face, lut_);
   shirt_table_.build(models_.pairs[pair_].shirt, lut_);
   build_class_table(face_table_, face_level_, shirt_table_, shirt_level_, classes_);
+  // The per-pixel loop indexes rbin * (kRgBins + 1) + gbin with unclamped bins in
+  // 0..kRgBins (a channel equal to the sum gives kRgBins): one more row and column, no clamp.
+  constexpr int stride = kRgBins + 1;
+  wide_classes_.assign(stride * stride, 0);
+  for (int rb = 0; rb <= kRgBins; ++rb)
+    for (int gb = 0; gb <= kRgBins; ++gb)
+      wide_classes_[rb * stride + gb] =
+          classes_[std::min(rb, kRgBins - 1) * kRgBins + std::min(gb, kRgBins - 1)];
 }
 
 // Smoothing (two [1 2 1] passes), rg cell through the LUT and class table, one row at a time.
@@ -63,7 +71,8 @@ void ColourPersonDetector::segment(const cv::Mat& roi) {
   }
   uint16_t* ring[3] = {hrows_.data(), hrows_.data() + n, hrows_.data() + 2 * n};
   binomial_row_horizontal(roi.ptr<uint8_t>(0), ring[1], w, 3);
-  const uint8_t* cls = classes_.data();
+  const uint8_t* cls = wide_classes_.data();
+  band_first_ = band_last_ = -1;
   for (int y = 0; y < h; ++y) {
     const uint16_t* above = y == 0 ? ring[1] : ring[y % 3];
     const uint16_t* here = ring[(y + 1) % 3];
@@ -77,12 +86,18 @@ void ColourPersonDetector::segment(const cv::Mat& roi) {
     const uint8_t* s = srow_.data();
     uint8_t* f = raw_face_.ptr<uint8_t>(y);
     uint8_t* sh = raw_shirt_.ptr<uint8_t>(y);
+    uint8_t any = 0;
     for (int x = 0; x < w; ++x, s += 3) {
       const uint32_t k = lut_.scale(s[0] + s[1] + s[2]);
-      const uint32_t c = (RgLut::bin(s[2], k) << 8) | RgLut::bin(s[1], k);
+      const uint32_t c = ((s[2] * k) >> 16) * (kRgBins + 1) + ((s[1] * k) >> 16);
       const uint8_t v = cls[c];
+      any |= v;
       f[x] = static_cast<uint8_t>(-(v & 1));
       sh[x] = static_cast<uint8_t>(-(v >> 1));
+    }
+    if (any) {
+      if (band_first_ < 0) band_first_ = y;
+      band_last_ = y;
     }
     if (config_.debug) {
       s = srow_.data();
@@ -139,8 +154,15 @@ Detection ColourPersonDetector::detect(const cv::Mat& bgr, const cv::Rect& windo
   last_roi_ = roi;
   const cv::Mat img = bgr(roi);
   segment(img);
-  close3x3(raw_face_, closed_face_, scratch_);
-  close3x3(raw_shirt_, closed_shirt_, scratch_);
+  // Morphology and labelling only on the rows holding candidates, with room for the closing
+  // and every dilation round: outside them the masks are empty and stay so.
+  const int margin = config_.max_dilations + 2;
+  band_ = band_first_ < 0 ? 0 : std::max(0, band_first_ - margin);
+  const int band_end = band_first_ < 0 ? 0 : std::min(img.rows, band_last_ + 1 + margin);
+  const cv::Mat raw_face = raw_face_.rowRange(band_, std::max(band_, band_end));
+  const cv::Mat raw_shirt = raw_shirt_.rowRange(band_, std::max(band_, band_end));
+  close3x3(raw_face, closed_face_, scratch_);
+  close3x3(raw_shirt, closed_shirt_, scratch_);
   closed_face_.copyTo(dil_face_);
   closed_shirt_.copyTo(dil_shirt_);
 
@@ -163,12 +185,12 @@ Detection ColourPersonDetector::detect(const cv::Mat& bgr, const cv::Rect& windo
   Person person;
   // Dilate until a face and a shirt candidate share a pixel; keep going (within the bound)
   // while the touching pairs fail the selection rule.
-  for (int round = 0; round <= config_.max_dilations; ++round) {
+  for (int round = 0; band_first_ >= 0 && round <= config_.max_dilations; ++round) {
     const int used = dilate_until_touch(dil_face_, dil_shirt_, config_.max_dilations - round, scratch_);
     if (used < 0) break;
     round += used;
-    face_cc_.label(dil_face_, roi.tl());
-    shirt_cc_.label(dil_shirt_, roi.tl());
+    face_cc_.label(dil_face_, roi.tl() + cv::Point(0, band_));
+    shirt_cc_.label(dil_shirt_, roi.tl() + cv::Point(0, band_));
     const auto pairs = touching_pairs(face_cc_, shirt_cc_);
     face_cc_.measure(closed_face_);
     shirt_cc_.measure(closed_shirt_);
@@ -219,10 +241,10 @@ double ColourPersonDetector::adapt(const cv::Mat& roi, const Person& person, con
     RgStatistics st;
     for (const Run& r : cc.runs()) {
       if (r.component != comp) continue;
-      const uint8_t* m = raw.ptr<uint8_t>(r.y);
+      const uint8_t* m = raw.ptr<uint8_t>(r.y + band_);
       for (int x = r.x0; x <= r.x1; ++x) {
         if (!m[x]) continue;
-        const cv::Vec3b p = binomial_pixel(roi, x, r.y);
+        const cv::Vec3b p = binomial_pixel(roi, x, r.y + band_);
         const double s = p[0] + p[1] + p[2];
         st.add(p[2] / s, p[1] / s);
       }
@@ -250,9 +272,9 @@ void ColourPersonDetector::debug_image(cv::Mat& out, cv::Size frame) const {
   cv::Mat sel = zero.clone();
   if (last_person_.found) {
     for (const Run& r : face_cc_.runs())
-      if (r.component == last_person_.face) sel.row(r.y).colRange(r.x0, r.x1 + 1) |= closed_face_.row(r.y).colRange(r.x0, r.x1 + 1);
+      if (r.component == last_person_.face) sel.row(r.y + band_).colRange(r.x0, r.x1 + 1) |= closed_face_.row(r.y).colRange(r.x0, r.x1 + 1);
     for (const Run& r : shirt_cc_.runs())
-      if (r.component == last_person_.shirt) sel.row(r.y).colRange(r.x0, r.x1 + 1) |= closed_shirt_.row(r.y).colRange(r.x0, r.x1 + 1);
+      if (r.component == last_person_.shirt) sel.row(r.y + band_).colRange(r.x0, r.x1 + 1) |= closed_shirt_.row(r.y).colRange(r.x0, r.x1 + 1);
   }
   const cv::Mat planes[3] = {shirt_prob_, sel, face_prob_};
   cv::merge(planes, 3, roi);

@@ -74,7 +74,7 @@ class ColourPersonDetector {
   ColourModelSet models_;
   RgLut lut_;
   ProbabilityTable face_table_, shirt_table_;
-  std::vector<uint8_t> classes_;
+  std::vector<uint8_t> classes_, wide_classes_;
   double face_threshold_ = 0, shirt_threshold_ = 0;  // in use: the pair's, else the config's
   uint8_t face_level_ = 0, shirt_level_ = 0;
   int pair_ = 0;
@@ -90,6 +90,8 @@ class ColourPersonDetector {
   cv::Mat face_prob_, shirt_prob_;
   ConnectedComponents face_cc_, shirt_cc_;
   cv::Rect last_roi_;
+  int band_first_ = -1, band_last_ = -1;  // rows of the search region holding candidates
+  int band_ = 0;                          // first row the morphology works on
   Person last_person_;
 };
 
