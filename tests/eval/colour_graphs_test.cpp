@@ -4,6 +4,7 @@
 #include <tether/graph.hpp>
 #include <tether/runtime.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/videoio.hpp>
@@ -92,19 +93,17 @@ TEST(ColourGraphs, TrackVideoGraphRunsOnCrossingAndSmoothsTheDetections) {
   ASSERT_EQ(kf.size(), 120u);
   ASSERT_EQ(det.size(), 120u);
   EXPECT_EQ(video_frames(out / "overlay.avi"), 120);
-  // Wherever three consecutive frames were detected, the filtered centre moves less
-  // erratically (second differences) than the raw one.
-  double raw_jerk = 0, kf_jerk = 0;
-  int triples = 0;
-  for (size_t i = 2; i < det.size(); ++i) {
-    if (!(det[i].present && det[i - 1].present && det[i - 2].present)) continue;
-    auto dd = [](double a, double b, double c) { return (a - 2 * b + c) * (a - 2 * b + c); };
-    raw_jerk += dd(det[i].cx, det[i - 1].cx, det[i - 2].cx) + dd(det[i].cy, det[i - 1].cy, det[i - 2].cy);
-    kf_jerk += dd(kf[i].cx, kf[i - 1].cx, kf[i - 2].cx) + dd(kf[i].cy, kf[i - 1].cy, kf[i - 2].cy);
-    ++triples;
+  // Between consecutive detected frames the filtered centre steps less than the raw one.
+  double raw_steps = 0, kf_steps = 0;
+  int pairs = 0;
+  for (size_t i = 1; i < det.size(); ++i) {
+    if (!(det[i].present && det[i - 1].present)) continue;
+    raw_steps += std::pow(det[i].cx - det[i - 1].cx, 2) + std::pow(det[i].cy - det[i - 1].cy, 2);
+    kf_steps += std::pow(kf[i].cx - kf[i - 1].cx, 2) + std::pow(kf[i].cy - kf[i - 1].cy, 2);
+    ++pairs;
   }
-  ASSERT_GT(triples, 5);
-  EXPECT_LT(kf_jerk, raw_jerk);
+  ASSERT_GT(pairs, 5);
+  EXPECT_LT(kf_steps, raw_steps);
   // Every detected frame gives a filtered target; misses are bridged for a few frames only.
   for (size_t i = 0; i < det.size(); ++i)
     if (det[i].present) EXPECT_TRUE(kf[i].present) << "frame " << i + 1;
