@@ -12,3 +12,6 @@ tether_add_test(colour_detector_test SOURCES colour_person_detector_test.cpp
 tether_add_test(colour_skin_pixels_test SOURCES skin_pixels_test.cpp LIBRARIES tether_colour)
 tether_add_test(colour_graph_test SOURCES colour_graph_test.cpp LIBRARIES tether_colour opencv_imgproc
   LABELS slow)
+tether_add_test(colour_model_command_test SOURCES colour_model_command_test.cpp
+  LIBRARIES tether_colour opencv_imgproc opencv_imgcodecs)
+add_dependencies(colour_model_command_test tether_cli)  # runs the tether binary
