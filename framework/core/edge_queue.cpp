@@ -72,7 +72,7 @@ bool EdgeQueue::pop(Packet& out) {
     head_ = (head_ + 1) % cap_;
     --count_;
   }
-  space_.notify();
+  if (bounded_ && policy_ == QueuePolicy::Block) space_.notify();  // only a blocking producer waits
   return true;
 }
 

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "more log output (-vv: trace)");
   app.add_flag("-q,--quiet", quiet, "only errors");
   app.require_subcommand(1);
+  app.fallthrough();  // -v/-q also after the subcommand
   app.parse_complete_callback([&] {
     if (quiet) spdlog::set_level(spdlog::level::err);
     else if (verbose >= 2) spdlog::set_level(spdlog::level::trace);

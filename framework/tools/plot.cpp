@@ -35,7 +35,7 @@ std::string tick_label(double v) {
 
 void save_png(const Figure& f, const std::string& path, int W, int H) {
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 80, right = 20, top = 40, bottom = 60;
+  const int left = 96, right = 20, top = 40, bottom = 60;
   auto ty = [&](double y) { return f.logy ? std::log10(std::max(y, 1e-300)) : y; };
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (const auto& s : f.series)
@@ -66,7 +66,7 @@ void save_png(const Figure& f, const std::string& path, int W, int H) {
   for (double t = std::ceil(y0 / sy) * sy; t <= y1 + 1e-9 * sy; t += sy) {
     int Y = static_cast<int>(pyt(t));
     cv::line(img, {left, Y}, {W - right, Y}, grey, 1);
-    cv::putText(img, tick_label(f.logy ? std::pow(10.0, t) : t), {5, Y + 4}, font, 0.4, black, 1,
+    cv::putText(img, tick_label(f.logy ? std::pow(10.0, t) : t), {28, Y + 4}, font, 0.4, black, 1,
                 cv::LINE_AA);
   }
   cv::rectangle(img, {left, top}, {W - right, H - bottom}, black, 1);
