@@ -73,6 +73,9 @@ struct CvBlockFilter {
     Ppp -= Kp * Ppp_old;
     Ppv -= Kp * Ppv_old;
     Pvv -= Kv * Ppv_old;
+    // P - K C P loses symmetry by rounding, and the recursion amplifies it: restore it.
+    Ppp = (T(0.5) * (Ppp + Ppp.transpose())).eval();
+    Pvv = (T(0.5) * (Pvv + Pvv.transpose())).eval();
     using std::log;
     return T(0.5) * (log(det) + nu.dot(Si * nu)) + T(std::log(2 * M_PI));
   }

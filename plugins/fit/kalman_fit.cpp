@@ -34,7 +34,14 @@ filters::KalmanCvModel model_from(const double* theta, bool full_R) {
   return m;
 }
 
-// -log L per scored detection: the scale of the objective does not grow with the data.
+double value_of(double v) { return v; }
+template <typename J>
+double value_of(const J& v) {
+  return v.a;
+}
+
+// -log L per scored detection: the scale of the objective does not grow with the data. A
+// non-finite value (overflow far from the optimum) is refused, so the line search backs off.
 template <int N>
 struct MeanNll {
   const TrackSet* data;
@@ -42,9 +49,27 @@ struct MeanNll {
   template <typename T>
   bool operator()(const T* theta, T* cost) const {
     *cost = negative_log_likelihood(*data, noise_from(theta, N == 5)) * T(scale);
-    return true;
+    return std::isfinite(value_of(*cost));
   }
 };
+
+// The moments give R well but q poorly when the noise dominates second differences (q T^3 <<
+// r): scan q per axis on the likelihood itself, R held, and start from the best.
+void scan_q(const TrackSet& data, double* theta) {
+  double best = INFINITY, best_theta[2] = {theta[0], theta[1]};
+  const double centre[2] = {theta[0], theta[1]};
+  for (int a = 0; a < 2; ++a) {
+    best = INFINITY;
+    for (int k = -12; k <= 12; ++k) {
+      double trial[5] = {best_theta[0], best_theta[1], theta[2], theta[3], 0};
+      trial[a] = centre[a] + k * std::log(3.0);
+      const double v = negative_log_likelihood(data, noise_from(trial, false));
+      if (v < best) best = v, best_theta[a] = trial[a];
+    }
+  }
+  theta[0] = best_theta[0];
+  theta[1] = best_theta[1];
+}
 
 class Progress : public ceres::IterationCallback {
  public:
@@ -65,6 +90,8 @@ KalmanFitResult solve(const TrackSet& data, const KalmanFitOptions& o, int terms
   r.initial_guess = moment_estimate(data);
   double theta[5] = {std::log(r.initial_guess.q(0)), std::log(r.initial_guess.q(1)),
                      std::log(r.initial_guess.R(0, 0)), std::log(r.initial_guess.R(1, 1)), 0};
+  scan_q(data, theta);
+  r.initial_guess = model_from(theta, false);
   const MeanNll<N> f{&data, 1.0 / terms};
   f(theta, &r.initial_negative_log_likelihood);
   r.initial_negative_log_likelihood *= terms;
@@ -84,29 +111,55 @@ KalmanFitResult solve(const TrackSet& data, const KalmanFitOptions& o, int terms
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(options, problem, theta, &summary);
   r.iterations = static_cast<int>(summary.iterations.size());
-  r.converged = summary.termination_type == ceres::CONVERGENCE;
   r.solver_report = summary.BriefReport();
-  r.model = model_from(theta, N == 5);
-  r.negative_log_likelihood = summary.final_cost * terms;
 
   // Observed information: Hessian of -log L in theta, by central differences of the exact
-  // gradient; Cov(theta) = H^-1, carried to q and R by the delta method.
-  Eigen::Matrix<double, N, N> H;
-  const double h = 1e-4;
-  for (int j = 0; j < N; ++j) {
-    double tp[5], tm[5], gp[N], gm[N], c;
-    std::copy(theta, theta + 5, tp);
-    std::copy(theta, theta + 5, tm);
-    tp[j] += h;
-    tm[j] -= h;
-    problem.Evaluate(tp, &c, gp);
-    problem.Evaluate(tm, &c, gm);
-    for (int i = 0; i < N; ++i) H(i, j) = (gp[i] - gm[i]) / (2 * h) * terms;
+  // gradient. Convergence is judged statistically: the Newton step H^-1 g left must be far
+  // below the standard errors (Ceres stops on a stalled line search too). Up to a few Newton
+  // steps polish the optimum when it is not.
+  Eigen::Matrix<double, N, N> H, cov;
+  Eigen::Matrix<double, N, 1> g;
+  bool information_ok = false;
+  for (int polish = 0; polish < 4; ++polish) {
+    double c, gp[N], gm[N], g0[N];
+    problem.Evaluate(theta, &c, g0);
+    const double h = 1e-4;
+    for (int j = 0; j < N; ++j) {
+      double tp[5], tm[5];
+      std::copy(theta, theta + 5, tp);
+      std::copy(theta, theta + 5, tm);
+      tp[j] += h;
+      tm[j] -= h;
+      problem.Evaluate(tp, &c, gp);
+      problem.Evaluate(tm, &c, gm);
+        for (int i = 0; i < N; ++i) H(i, j) = (gp[i] - gm[i]) / (2 * h) * terms;
+      g(j) = g0[j] * terms;
+    }
+    H = (0.5 * (H + H.transpose())).eval();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(H);
+    information_ok = eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() > 0;
+    if (!information_ok) break;
+    cov = H.inverse();
+    const Eigen::Matrix<double, N, 1> step = cov * g;
+    const double rel = (step.array().abs() / cov.diagonal().array().sqrt()).maxCoeff();
+    r.converged = rel < 0.01;
+    if (r.converged) break;
+    double trial[5];
+    std::copy(theta, theta + 5, trial);
+    for (int i = 0; i < N; ++i) trial[i] -= step(i);
+    double c_new;
+    problem.Evaluate(trial, &c_new, gp);
+    if (!(c_new <= c)) break;  // Newton does not help here: keep Ceres' point
+    std::copy(trial, trial + 5, theta);
+    r.iterations += 1;
   }
-  H = (0.5 * (H + H.transpose())).eval();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(H);
-  if (eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() > 0) {
-    const Eigen::Matrix<double, N, N> cov = H.inverse();
+  r.model = model_from(theta, N == 5);
+  {
+    double c;
+    problem.Evaluate(theta, &c, nullptr);
+    r.negative_log_likelihood = c * terms;
+  }
+  if (information_ok) {
     // Reported values g = [qx, qy, Rxx, Ryy, Rxy] and their Jacobian in theta.
     Eigen::Matrix<double, 5, N> J = Eigen::Matrix<double, 5, N>::Zero();
     for (int i = 0; i < 4; ++i) J(i, i) = std::exp(theta[i]);

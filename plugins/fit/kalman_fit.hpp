@@ -25,7 +25,7 @@ struct KalmanFitResult {
   double rxy_stderr = NAN;                                    ///< full R only
   double negative_log_likelihood = 0;  ///< at the optimum, all tracks
   double initial_negative_log_likelihood = 0;
-  filters::KalmanCvModel initial_guess;  ///< method-of-moments start of the search
+  filters::KalmanCvModel initial_guess;  ///< start: moments for R, a likelihood scan for q
   int terms = 0;                       ///< detections scored by the likelihood
   int iterations = 0;
   bool converged = false;

@@ -34,7 +34,7 @@ std::string format_report(const KalmanReport& r, const std::string& u) {
     s += fmt::format("fit: maximum likelihood, {} innovations, {} iterations, {} ({})\n",
                      f.terms, f.iterations, f.converged ? "converged" : "NOT converged",
                      f.solver_report);
-    s += fmt::format("  start (moments): {}\n", model_text(f.initial_guess));
+    s += fmt::format("  start (moments, q scanned): {}\n", model_text(f.initial_guess));
     s += fmt::format("estimates (+- 1 standard error):\n");
     s += fmt::format("  qx  = {:.6g} +- {:.3g}  ({}/s^2)^2*s\n", f.model.q(0), f.q_stderr(0), u);
     s += fmt::format("  qy  = {:.6g} +- {:.3g}  ({}/s^2)^2*s\n", f.model.q(1), f.q_stderr(1), u);

@@ -1,6 +1,8 @@
 // The chi-square quantiles behind the NIS consistency test, against published tables.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "chi_square.hpp"
 
 using tether::fit::chi_square_cdf;
@@ -11,7 +13,7 @@ TEST(ChiSquare, QuantilesMatchTables) {
   EXPECT_NEAR(chi_square_quantile(0.975, 2), 7.37776, 1e-5);
   EXPECT_NEAR(chi_square_quantile(0.025, 10), 3.24697, 1e-5);
   EXPECT_NEAR(chi_square_quantile(0.975, 100), 129.561, 1e-3);
-  EXPECT_NEAR(chi_square_quantile(0.025, 20000), 19609.4, 0.5);  // 2 x 10,000 innovations
+  EXPECT_NEAR(chi_square_quantile(0.025, 20000), 19609.905, 1e-2);  // 2 x 10,000 innovations
 }
 
 TEST(ChiSquare, CdfInvertsQuantile) {

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string out, err;
   nlohmann::ordered_json last() const {
@@ -37,11 +37,11 @@ std::string slurp(const std::string& p) {
 
 const fs::path kDir = fs::temp_directory_path() / "tether_fit_cli";
 
-Run tether(const std::string& args) {
+CliRun run_tether(const std::string& args) {
   fs::create_directories(kDir);
   const std::string o = (kDir / "stdout").string(), e = (kDir / "stderr").string();
   const std::string cmd = std::string(TETHER_BINARY_DIR) + "/bin/tether " + args + " >" + o + " 2>" + e;
-  Run r;
+  CliRun r;
   const int status = std::system(cmd.c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(o);
@@ -57,7 +57,7 @@ std::string write(const std::string& name, const std::string& text) {
 }
 
 void expect_bad_input(const std::string& file, const std::string& message) {
-  const Run r = tether("fit kalman " + file + " --out " + (kDir / "bad.yaml").string());
+  const CliRun r = run_tether("fit kalman " + file + " --out " + (kDir / "bad.yaml").string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
 }
@@ -66,8 +66,8 @@ void expect_bad_input(const std::string& file, const std::string& message) {
 
 TEST(FitKalmanCli, FitsSimulatedDataAndPrintsTheContract) {
   const std::string csv = (kDir / "sim.csv").string(), model = (kDir / "sim.yaml").string();
-  ASSERT_EQ(tether("fit simulate --samples 3000 --seed 5 --miss 0.05 --jitter 0.2 --out " + csv).code, 0);
-  const Run r = tether("fit kalman " + csv + " --out " + model);
+  ASSERT_EQ(run_tether("fit simulate --samples 3000 --seed 5 --miss 0.05 --jitter 0.2 --out " + csv).code, 0);
+  const CliRun r = run_tether("fit kalman " + csv + " --out " + model);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = r.last();
   std::vector<std::string> keys;
@@ -90,8 +90,8 @@ TEST(FitKalmanCli, FitsSimulatedDataAndPrintsTheContract) {
 
   // --evaluate scores the model on other data: same JSON without the stderr fields.
   const std::string other = (kDir / "other.csv").string();
-  ASSERT_EQ(tether("fit simulate --samples 2000 --seed 9 --out " + other).code, 0);
-  const Run e = tether("fit kalman --model " + model + " --evaluate " + other);
+  ASSERT_EQ(run_tether("fit simulate --samples 2000 --seed 9 --out " + other).code, 0);
+  const CliRun e = run_tether("fit kalman --model " + model + " --evaluate " + other);
   ASSERT_EQ(e.code, 0) << e.err;
   const auto je = e.last();
   EXPECT_FALSE(je.contains("q_stderr"));
@@ -101,7 +101,7 @@ TEST(FitKalmanCli, FitsSimulatedDataAndPrintsTheContract) {
 }
 
 TEST(FitKalmanCli, FitsEthTrajectories) {
-  const Run r = tether("fit kalman " + std::string(TETHER_SHARED_DATA) +
+  const CliRun r = run_tether("fit kalman " + std::string(TETHER_SHARED_DATA) +
                        "/trajectories/biwi_eth.txt --units m --out " + (kDir / "eth.yaml").string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = r.last();
@@ -126,16 +126,16 @@ TEST(FitKalmanCli, BadInputIsExitCodeTwoWithFileAndLine) {
   expect_bad_input(one, one + ":2: too few detections to fit: 1 in 1 track(s)");
   const std::string eth = write("one.txt", "780\t1\t8.457\t3.588\n");
   expect_bad_input(eth, eth + ": cannot tell the frame rate");
-  const Run r = tether("fit kalman --evaluate " + one);
+  const CliRun r = run_tether("fit kalman --evaluate " + one);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--evaluate needs --model"), std::string::npos) << r.err;
 }
 
 TEST(FitGainsCli, WritesGainsTheControllersRead) {
   const std::string log = (kDir / "rotation.csv").string(), out = (kDir / "gains.yaml").string();
-  ASSERT_EQ(tether("fit simulate --channel rotation --K 0.9 --tau 0.3 --delay 0.12 --duration 40 "
+  ASSERT_EQ(run_tether("fit simulate --channel rotation --K 0.9 --tau 0.3 --delay 0.12 --duration 40 "
                    "--noise 0.01 --out " + log).code, 0);
-  const Run r = tether("fit gains " + log + " --out " + out);
+  const CliRun r = run_tether("fit gains " + log + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = r.last();
   ASSERT_EQ(j["channels"].size(), 1u);
@@ -151,7 +151,7 @@ TEST(FitGainsCli, WritesGainsTheControllersRead) {
   EXPECT_TRUE(fs::file_size(kDir / "gains_rotation_step.png") > 1000);
 
   const std::string flat = write("flat.csv", "t,command,response\n0,1,0\n0.1,1,0\n");
-  const Run bad = tether("fit gains " + flat + " --channel speed --out " + out);
+  const CliRun bad = run_tether("fit gains " + flat + " --channel speed --out " + out);
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find(flat + ":3: channel 'speed' has only 2 rows"), std::string::npos) << bad.err;
 }

@@ -6,10 +6,13 @@
 // S0 the covariance from process and measurement noise and X the map from the initial state.
 #include <gtest/gtest.h>
 
+#include <ceres/jet.h>
+
 #include <Eigen/Dense>
 #include <cmath>
 
 #include "cv_likelihood.hpp"
+#include "cv_simulator.hpp"
 #include "kalman_evaluation.hpp"
 #include "kalman_fit.hpp"
 
@@ -138,4 +141,61 @@ TEST(KalmanLikelihood, KalmanCvFilterGivesTheSameInnovations) {
   const tether::fit::KalmanEvaluation e = tether::fit::evaluate_kalman(set, m);
   ASSERT_EQ(static_cast<int>(e.innovations.size()), terms);
   EXPECT_NEAR(e.negative_log_likelihood, exact, 1e-5 * std::abs(exact));
+}
+
+TEST(KalmanLikelihood, JetDerivativesMatchFiniteDifferences) {
+  // Ceres differentiates the likelihood with ceres::Jet: its derivatives must be those of the
+  // function, for q and for every entry of a full R.
+  using J = ceres::Jet<double, 5>;
+  const Track t = short_track();
+  const double base[5] = {800, 300, 2.5, 1.2, 0.4};
+  auto noise = [](const auto* v) {
+    using S = std::decay_t<decltype(v[0])>;
+    tether::fit::CvNoise<S> n;
+    n.q << v[0], v[1];
+    n.R << v[2], v[4], v[4], v[3];
+    return n;
+  };
+  J v[5];
+  for (int i = 0; i < 5; ++i) v[i] = J(base[i], i);
+  int terms = 0;
+  const J nll = tether::fit::track_negative_log_likelihood(t, noise(v), &terms);
+  {
+    tether::fit::CvSimulation sim;
+    sim.samples = 10000;
+    sim.tracks = 4;
+    sim.jitter = 0.2;
+    sim.miss = 0.05;
+    sim.seed = 7;
+    sim.R << 9.0, 3.0, 3.0, 4.0;
+    // Long tracks: the recursion must stay smooth (it did not before P was kept symmetric).
+    const tether::fit::TrackSet data = tether::fit::simulate_cv(sim);
+    const double b2[5] = {1989.5, 964.5, 9.04, 4.007, 3.0196};
+    J w[5];
+    for (int i = 0; i < 5; ++i) w[i] = J(b2[i], i);
+    const J big = tether::fit::negative_log_likelihood(data, noise(w));
+    for (int i = 0; i < 5; ++i) {
+      double p[5], m[5];
+      std::copy(b2, b2 + 5, p);
+      std::copy(b2, b2 + 5, m);
+      const double h = 1e-5 * b2[i];
+      p[i] += h;
+      m[i] -= h;
+      const double fd = (tether::fit::negative_log_likelihood(data, noise(p)) -
+                         tether::fit::negative_log_likelihood(data, noise(m))) / (2 * h);
+      EXPECT_NEAR(big.v[i], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "sim parameter " << i;
+    }
+  }
+  for (int i = 0; i < 5; ++i) {
+    double p[5], m[5];
+    std::copy(base, base + 5, p);
+    std::copy(base, base + 5, m);
+    const double h = 1e-6 * std::max(1.0, std::abs(base[i]));
+    p[i] += h;
+    m[i] -= h;
+    int k = 0;
+    const double fd = (tether::fit::track_negative_log_likelihood(t, noise(p), &k) -
+                       tether::fit::track_negative_log_likelihood(t, noise(m), &k)) / (2 * h);
+    EXPECT_NEAR(nll.v[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "parameter " << i;
+  }
 }
