@@ -11,7 +11,9 @@ nodes:
     params: {path: output/colour_track.mcap, target_topic: /measurement, rate: 0}
   kf:
     plugin: kalman_cv
-    params: {q: [2000, 2000], r: [9, 9], window_scale: 2.0, max_misses: 5}
+    # As in colour_track_video.yaml, so that a replay reproduces the recorded /target exactly;
+    # change q/r (or set model_file) to see what another model would have done.
+    params: {q: [200, 200], r: [9, 9], window_scale: 1.5, window_sigma: 3, max_misses: 5}
   csv:
     plugin: target_csv_writer
     params: {path: output/replay_targets.csv}

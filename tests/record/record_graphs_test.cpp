@@ -13,11 +13,34 @@ using namespace tether::record;
 
 namespace {
 
-bool run_file(const std::string& file, const std::vector<std::string>& overrides, std::string* error) {
+tether::GraphDesc load(const std::string& file, tether::Diagnostics& d) {
+  return tether::load_graph_file(std::string(TETHER_SOURCE_DIR) + "/graphs/" + file, d);
+}
+
+tether::NodeDesc* find_node(tether::GraphDesc& g, const std::string& name) {
+  for (auto& n : g.nodes)
+    if (n.name == name) return &n;
+  return nullptr;
+}
+
+// Runs a shipped graph; its node `kf` takes the parameters of `kf_from`'s (when given), so that
+// the replay filters exactly as the recorded run did, whatever the tracking graph's tuning.
+bool run_file(const std::string& file, const std::vector<std::string>& overrides, std::string* error,
+              const std::string& kf_from = "") {
   auto& reg = tether::PluginRegistry::global();
   reg.load_default();
   tether::Diagnostics d;
-  tether::GraphDesc g = tether::load_graph_file(std::string(TETHER_SOURCE_DIR) + "/graphs/" + file, d);
+  tether::GraphDesc g = load(file, d);
+  if (!kf_from.empty()) {
+    tether::GraphDesc source = load(kf_from, d);
+    tether::NodeDesc* to = find_node(g, "kf");
+    const tether::NodeDesc* from = find_node(source, "kf");
+    if (!to || !from) {
+      *error = "no node 'kf' in " + file + " or " + kf_from;
+      return false;
+    }
+    to->params = from->params;
+  }
   for (const std::string& o : overrides) tether::apply_override(g, o, d);
   auto graph = d.ok() ? tether::build_graph(g, reg, d) : nullptr;
   if (!graph) {
@@ -58,7 +81,7 @@ TEST(RecordGraphs, ARecordedRunReplaysThroughTheFilterToTheSameTargets) {
   ASSERT_TRUE(run_file("replay_kalman.yaml",
                        {"play.path=" + log, "rec.path=" + replayed,
                         "csv.path=" + rtest::temp_path("replay.csv")},
-                       &err))
+                       &err, "record_track_video.yaml"))
       << err;
   const auto again = read_channel(replayed, "/target");
   ASSERT_EQ(again.size(), targets.size());
