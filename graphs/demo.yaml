@@ -7,7 +7,7 @@ description: generated frames -> colour tracking -> camera and base commands, ov
 nodes:
   frames:
     plugin: synthetic_person
-    params: {width: 320, height: 240, frames: 300, fps: 15, realtime: false}
+    params: {width: 320, height: 240, frames: 300, fps: 15, realtime: false, noise: 2}
   det:
     plugin: colour_person_detector
     # The person's box in the first generated frame; face and shirt models are fitted from it.

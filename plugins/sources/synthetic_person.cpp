@@ -20,7 +20,7 @@ class SyntheticPerson : public tether::Node {
     s.param("fps", 15.0, "frame rate (stamps; pacing in real-time runs)").range(0.1, 1000);
     s.param("realtime", true, "pace to fps in real-time runs (false: as fast as possible)");
     s.param("shirt_bgr", std::vector<double>{200, 60, 30}, "shirt colour, B G R").range(0, 255);
-    s.param("noise", 6.0, "pixel noise standard deviation").range(0, 64);
+    s.param("noise", 2.0, "pixel noise standard deviation").range(0, 64);
     s.param("seed", 1, "random seed of the background and noise");
   }
 

@@ -1,5 +1,8 @@
 #include "test_nodes.hpp"
 
+#include <gtest/gtest.h>
+#include <tether/registry.hpp>
+
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -198,3 +201,13 @@ TETHER_PLUGIN(tt::Join<tether::SyncPolicy::Any>, "t_join_any")
 TETHER_PLUGIN(tt::ImageSource, "t_image_source")
 TETHER_PLUGIN(tt::TargetSink, "t_target_sink")
 TETHER_PLUGIN(tt::BadStart, "t_bad_start")
+
+namespace {
+// Every framework test sees the plugins of the build tree (pass_through, null_sink ...),
+// whichever case CTest runs alone.
+class LoadPlugins : public ::testing::Environment {
+ public:
+  void SetUp() override { tether::PluginRegistry::global().load_default(); }
+};
+const auto* const kLoadPlugins = ::testing::AddGlobalTestEnvironment(new LoadPlugins);  // NOLINT: gtest owns it
+}  // namespace
