@@ -81,6 +81,64 @@ struct CvBlockFilter {
   }
 };
 
+/// One axis of the filter when R is diagonal: Q and R are then diagonal per axis, P stays
+/// block diagonal, and -log L splits exactly into an x and a y part. Scalar [p, v] filter.
+template <typename T>
+struct CvAxisFilter {
+  T p, v, Ppp, Ppv, Pvv;
+
+  void start(double z1, double z2, double dt, const T& q, const T& r) {
+    p = T(z2);
+    v = T((z2 - z1) / dt);
+    Ppp = r;
+    Ppv = r / T(dt);
+    Pvv = r * T(2.0 / (dt * dt)) + q * T(dt / 3);
+  }
+  void predict(double dt, const T& q) {
+    const T h(dt);
+    p += h * v;
+    Ppp += T(2.0) * h * Ppv + h * h * Pvv + q * T(dt * dt * dt / 3);
+    Ppv += h * Pvv + q * T(dt * dt / 2);
+    Pvv += q * h;
+  }
+  /// Returns this step's -log likelihood term, 1/2 (log S + nu^2/S + log 2 pi).
+  T update(double z, const T& r) {
+    using std::log;
+    const T nu = T(z) - p, S = Ppp + r;
+    const T Kp = Ppp / S, Kv = Ppv / S;
+    p += Kp * nu;
+    v += Kv * nu;
+    Pvv -= Kv * Ppv;
+    Ppv -= Kp * Ppv;
+    Ppp -= Kp * Ppp;
+    return T(0.5) * (log(S) + nu * nu / S) + T(0.5 * std::log(2 * M_PI));
+  }
+};
+
+/// -log L of one axis (0: x, 1: y) of all tracks under diagonal R.
+template <typename T>
+T axis_negative_log_likelihood(const TrackSet& data, int axis, const T& q, const T& r) {
+  T nll(0.0);
+  for (const Track& track : data.tracks) {
+    CvAxisFilter<T> f;
+    int seen = 0;
+    double last_t = 0, first = 0;
+    for (const Detection& d : track.steps) {
+      if (!d.present) continue;
+      const double z = d.z(axis);
+      if (seen == 0) first = z;
+      else if (seen == 1) f.start(first, z, d.t - last_t, q, r);
+      else {
+        f.predict(d.t - last_t, q);
+        nll += f.update(z, r);
+      }
+      last_t = d.t;
+      ++seen;
+    }
+  }
+  return nll;
+}
+
 /// -log L of one track and the number of terms (detections from the third on).
 template <typename T>
 T track_negative_log_likelihood(const Track& track, const CvNoise<T>& n, int* terms) {

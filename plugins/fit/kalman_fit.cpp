@@ -42,13 +42,21 @@ double value_of(const J& v) {
 
 // -log L per scored detection: the scale of the objective does not grow with the data. A
 // non-finite value (overflow far from the optimum) is refused, so the line search backs off.
+// With R diagonal the axes separate (CvAxisFilter): scalar filters, half the parameters each,
+// several times less work than the 2x2 blocks; the sum is the same -log L.
 template <int N>
 struct MeanNll {
   const TrackSet* data;
   double scale;
   template <typename T>
   bool operator()(const T* theta, T* cost) const {
-    *cost = negative_log_likelihood(*data, noise_from(theta, N == 5)) * T(scale);
+    using std::exp;
+    if (N == 4)
+      *cost = (axis_negative_log_likelihood(*data, 0, exp(theta[0]), exp(theta[2])) +
+               axis_negative_log_likelihood(*data, 1, exp(theta[1]), exp(theta[3]))) *
+              T(scale);
+    else
+      *cost = negative_log_likelihood(*data, noise_from(theta, true)) * T(scale);
     return std::isfinite(value_of(*cost));
   }
 };

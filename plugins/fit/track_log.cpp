@@ -51,7 +51,9 @@ TrackSet read_track_log(const std::string& path, const LogOptions& options) {
         t.name = path + ":" + topic + ":" + std::to_string(current);
       }
       Detection d;
-      d.t = msgs[i].stamp_ns * 1e-9;
+      // Seconds since the first message, from integer nanoseconds: epoch stamps in seconds
+      // would keep only about 0.2 us of resolution in a double.
+      d.t = (msgs[i].stamp_ns - msgs[0].stamp_ns) * 1e-9;
       d.present = m.present;
       d.z = {m.center.x, m.center.y};
       d.line = static_cast<int>(i + 1);  // message number: logs have no lines

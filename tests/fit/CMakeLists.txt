@@ -9,3 +9,4 @@ tether_add_test(fit_cli_test SOURCES fit_cli_test.cpp LIBRARIES tether_kalman_mo
 add_dependencies(fit_cli_test tether_cli tether_kalman_cv tether_control)
 tether_add_test(fit_gains_test SOURCES gains_fit_test.cpp LIBRARIES tether_fit_gains tether_fit_kalman)
 add_dependencies(fit_gains_test tether_control)
+tether_add_test(fit_track_log_test SOURCES track_log_test.cpp LIBRARIES tether_fit_kalman tether_mcap)

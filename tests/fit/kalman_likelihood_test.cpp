@@ -199,3 +199,18 @@ TEST(KalmanLikelihood, JetDerivativesMatchFiniteDifferences) {
     EXPECT_NEAR(nll.v[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "parameter " << i;
   }
 }
+
+TEST(KalmanLikelihood, AxisFiltersSumToTheBlockFilterForDiagonalR) {
+  tether::fit::CvSimulation sim;
+  sim.samples = 3000;
+  sim.tracks = 3;
+  sim.miss = 0.1;
+  sim.jitter = 0.3;
+  const tether::fit::TrackSet data = tether::fit::simulate_cv(sim);
+  const tether::fit::CvNoise<double> n{Eigen::Vector2d(1500, 700),
+                                       Eigen::Vector2d(7, 5).asDiagonal()};
+  const double block = tether::fit::negative_log_likelihood(data, n);
+  const double axes = tether::fit::axis_negative_log_likelihood(data, 0, 1500.0, 7.0) +
+                      tether::fit::axis_negative_log_likelihood(data, 1, 700.0, 5.0);
+  EXPECT_NEAR(axes, block, 1e-9 * std::abs(block));
+}
