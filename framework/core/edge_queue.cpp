@@ -2,6 +2,24 @@
 
 namespace tether::detail {
 
+namespace {
+/// Unbounded queues belong to the one-thread deterministic scheduler: no lock needed there.
+class Guard {
+ public:
+  Guard(std::mutex& m, bool lock) : m_(lock ? &m : nullptr) {
+    if (m_) m_->lock();
+  }
+  ~Guard() {
+    if (m_) m_->unlock();
+  }
+  Guard(const Guard&) = delete;
+  Guard& operator=(const Guard&) = delete;
+
+ private:
+  std::mutex* m_;
+};
+}  // namespace
+
 EdgeQueue::EdgeQueue(QueuePolicy policy, size_t depth, bool bounded)
     : cap_(policy == QueuePolicy::KeepLatest ? 1 : depth), policy_(policy), bounded_(bounded) {
   // Unbounded queues are lossless whatever the policy, except keep-latest, which is a value.
@@ -21,7 +39,7 @@ void EdgeQueue::push(Packet p, const std::atomic<bool>& abort) {
   for (;;) {
     uint32_t seen = space_.epoch();
     {
-      std::lock_guard<std::mutex> lock(m_);
+      Guard lock(m_, bounded_);
       if (count_ == cap_) {
         if (policy_ == QueuePolicy::KeepLatest || (bounded_ && policy_ == QueuePolicy::DropOldest)) {
           ring_[head_] = Packet();
@@ -51,14 +69,14 @@ void EdgeQueue::push(Packet p, const std::atomic<bool>& abort) {
 
 void EdgeQueue::close() {
   {
-    std::lock_guard<std::mutex> lock(m_);
+    Guard lock(m_, bounded_);
     closed_ = true;
   }
   if (consumer) consumer->notify();
 }
 
 bool EdgeQueue::peek(Packet& out) {
-  std::lock_guard<std::mutex> lock(m_);
+  Guard lock(m_, bounded_);
   if (count_ == 0) return false;
   out = ring_[head_];
   return true;
@@ -66,7 +84,7 @@ bool EdgeQueue::peek(Packet& out) {
 
 bool EdgeQueue::pop(Packet& out) {
   {
-    std::lock_guard<std::mutex> lock(m_);
+    Guard lock(m_, bounded_);
     if (count_ == 0) return false;
     out = std::move(ring_[head_]);
     head_ = (head_ + 1) % cap_;
@@ -82,12 +100,12 @@ void EdgeQueue::pop_discard(bool count_as_drop) {
 }
 
 bool EdgeQueue::drained() {
-  std::lock_guard<std::mutex> lock(m_);
+  Guard lock(m_, bounded_);
   return closed_ && count_ == 0;
 }
 
 size_t EdgeQueue::size() {
-  std::lock_guard<std::mutex> lock(m_);
+  Guard lock(m_, bounded_);
   return count_;
 }
 

@@ -165,6 +165,7 @@ RunResult Runtime::run(const RunOptions& options) {
     else detail::run_realtime(runners, shared);
     result.interrupted = supervisor.interrupted();
   }
+  result.wall_s = (now_ns() - t_start) / 1e9;  // the run itself, not the statistics below
 
   for (int i : started) {
     GraphNode& gn = graph_.nodes[i];
@@ -178,7 +179,6 @@ RunResult Runtime::run(const RunOptions& options) {
   result.ok = shared.error.empty();
   result.error = shared.error;
   result.failed_node = shared.failed_node;
-  result.wall_s = (now_ns() - t_start) / 1e9;
   for (auto& r : runners) result.nodes.push_back(node_stats(*r));
   for (size_t e = 0; e < graph_.edges.size(); ++e) {
     EdgeStats s;
