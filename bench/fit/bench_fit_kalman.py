@@ -4,8 +4,11 @@
 Both fit the same model to the same simulated CSV: constant velocity, white acceleration q per
 axis, R diagonal, exact diffuse initial state, variable time steps and missed detections.
 statsmodels runs a custom MLEModel with time-varying transition and process noise (its
-UnobservedComponents cannot take variable steps). Times are wall clock per fit: the whole
-`tether` command (reading, fit, evaluation, plots), and statsmodels' model setup plus fit().
+UnobservedComponents cannot take variable steps). statsmodels' time: reading the CSV, model
+setup and fit() (after the Python imports). tether's: reading plus fit (from the command's
+"timing:" line), the command's in-process "seconds" (adds plugin loading and the evaluation of
+the default and fitted filters), and the wall clock of the whole process (adds process start,
+dynamic linking of the CLI, plots). All three ratios are printed.
 
   bench/fit/bench_fit_kalman.py [--tether build/bin/tether] [--samples 10000] [--runs 5]
 """
@@ -83,7 +86,11 @@ def fit_tether(exe, path, out):
     seconds = time.perf_counter() - t0
     if p.returncode != 0:
         sys.exit(f"tether fit kalman failed ({p.returncode}):\n{p.stderr}")
-    return seconds, json.loads(p.stdout.strip().splitlines()[-1])
+    j = json.loads(p.stdout.strip().splitlines()[-1])
+    # "timing: read X s, fit Y s" on stderr: the part comparable to statsmodels' fit.
+    line = next(l for l in p.stderr.splitlines() if l.startswith("timing:"))
+    read, fit = (float(w) for w in line.replace(",", " ").split() if w.replace(".", "").isdigit())
+    return seconds, j, read + fit
 
 
 def main():
@@ -95,27 +102,30 @@ def main():
     ap.add_argument("--r", default="9,4")
     a = ap.parse_args()
     truth = np.array([float(v) for v in (a.q + "," + a.r).split(",")])
-    tt, ts, diffs = [], [], []
+    tt, ts, tf, tj, diffs = [], [], [], [], []
     with tempfile.TemporaryDirectory() as d:
         for seed in range(1, a.runs + 1):
             csv = os.path.join(d, f"sim{seed}.csv")
             subprocess.run([a.tether, "fit", "simulate", "--q", a.q, "--r", a.r, "--samples",
                             str(a.samples), "--seed", str(seed), "--jitter", "0.2", "--miss",
                             "0.05", "--out", csv], check=True, capture_output=True)
-            t_sec, j = fit_tether(a.tether, csv, os.path.join(d, f"sim{seed}.yaml"))
+            t_sec, j, t_fit = fit_tether(a.tether, csv, os.path.join(d, f"sim{seed}.yaml"))
             ours = np.array(j["q"] + j["r"])
             # statsmodels starts at the truth: the most favourable start it can get.
             s_sec, theirs, conv = fit_statsmodels(csv, truth)
             tt.append(t_sec)
+            tf.append(t_fit)
+            tj.append(j["seconds"])
             ts.append(s_sec)
             diffs.append(np.max(np.abs(ours - theirs) / theirs))
-            print(f"seed {seed}: tether {t_sec:.3f} s q={ours[:2].round(2)} r={ours[2:].round(4)} | "
+            print(f"seed {seed}: tether read+fit {t_fit:.4f} s, command {j['seconds']:.4f} s, wall {t_sec:.3f} s q={ours[:2].round(2)} r={ours[2:].round(4)} | "
                   f"statsmodels {s_sec:.3f} s q={theirs[:2].round(2)} r={theirs[2:].round(4)} "
                   f"(converged {conv}) | max rel. difference {diffs[-1]:.2e}", flush=True)
-    mt, ms = statistics.median(tt), statistics.median(ts)
-    print(f"samples {a.samples}, runs {a.runs}: median tether {mt:.3f} s, median statsmodels "
-          f"{ms:.3f} s, ratio {ms / mt:.1f}x (goal >= 50x); estimates agree to "
-          f"{max(diffs):.1e} relative")
+    mt, ms, mf, mj = (statistics.median(v) for v in (tt, ts, tf, tj))
+    print(f"samples {a.samples}, runs {a.runs}, median seconds: statsmodels read+fit {ms:.3f}; "
+          f"tether read+fit {mf:.4f} (ratio {ms / mf:.1f}x), whole command in process "
+          f"{mj:.4f} ({ms / mj:.1f}x), wall clock with process start {mt:.3f} ({ms / mt:.1f}x); "
+          f"goal >= 50x; estimates agree to {max(diffs):.1e} relative")
 
 
 if __name__ == "__main__":

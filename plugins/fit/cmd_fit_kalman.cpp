@@ -61,8 +61,10 @@ void run(const KalmanArgs& a) {
     in.eth.fps = a.fps;
     in.eth.annotation_period_s = a.annotation_period;
     in.log.topic = a.topic;
+    const auto r0 = std::chrono::steady_clock::now();
     std::cerr << elapsed() << "reading " << a.data.size() << " file(s)\n";
     data = normalise_tracks(read_tracks(a.data, in), max_gap);
+    const double t_read = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     r.files = static_cast<int>(a.data.size());
     r.tracks = static_cast<int>(data.tracks.size());
     std::cerr << elapsed() << data.detections() << " detections, " << data.steps() - data.detections()
@@ -81,7 +83,10 @@ void run(const KalmanArgs& a) {
         std::cerr << elapsed() << "iteration " << it << ": -log L per innovation " << cost << "\n";
       };
       std::cerr << elapsed() << "fitting q and R by maximum likelihood (Ceres)\n";
+      const auto f0 = std::chrono::steady_clock::now();
       r.fit = fit_kalman(data, fo);
+      std::cerr << fmt::format("timing: read {:.4f} s, fit {:.4f} s\n", t_read,
+                               std::chrono::duration<double>(std::chrono::steady_clock::now() - f0).count());
       r.model = r.fit->model;
       r.model.save_yaml(a.out);
       std::cerr << elapsed() << "wrote " << a.out << "\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "track_data.hpp"
@@ -20,10 +21,14 @@ std::string strip(const std::string& s) {
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(strip(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    cells.push_back(strip(line.substr(start, comma == std::string::npos ? std::string::npos
+                                                                        : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
   return cells;
 }
 
@@ -46,16 +51,21 @@ bool parse_number(const std::string& text, double* value) {
 }
 
 CsvTable CsvTable::read(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open file");
+  // One read and a hand split: istream per line costs more than the fit of 10,000 rows.
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CsvTable t;
   t.path_ = path;
-  std::string line;
   int n = 0;
   bool have_header = false;
-  while (std::getline(in, line)) {
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
     ++n;
-    const std::string s = strip(line);
+    const std::string s = strip(text.substr(pos, end - pos));
+    pos = end + 1;
     if (s.empty() || s[0] == '#') continue;
     std::vector<std::string> cells = split(s);
     if (!have_header) {

@@ -64,19 +64,15 @@ struct MeanNll {
 // The moments give R well but q poorly when the noise dominates second differences (q T^3 <<
 // r): scan q per axis on the likelihood itself, R held, and start from the best.
 void scan_q(const TrackSet& data, double* theta) {
-  double best = INFINITY, best_theta[2] = {theta[0], theta[1]};
-  const double centre[2] = {theta[0], theta[1]};
   for (int a = 0; a < 2; ++a) {
-    best = INFINITY;
+    const double centre = theta[a], r = std::exp(theta[2 + a]);
+    double best = INFINITY;
     for (int k = -12; k <= 12; ++k) {
-      double trial[5] = {best_theta[0], best_theta[1], theta[2], theta[3], 0};
-      trial[a] = centre[a] + k * std::log(3.0);
-      const double v = negative_log_likelihood(data, noise_from(trial, false));
-      if (v < best) best = v, best_theta[a] = trial[a];
+      const double t = centre + k * std::log(3.0);
+      const double v = axis_negative_log_likelihood(data, a, std::exp(t), r);
+      if (v < best) best = v, theta[a] = t;
     }
   }
-  theta[0] = best_theta[0];
-  theta[1] = best_theta[1];
 }
 
 class Progress : public ceres::IterationCallback {
