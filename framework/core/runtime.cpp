@@ -8,7 +8,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <condition_variable>
 #include <csignal>
+#include <mutex>
 #include <map>
 #include <set>
 #include <thread>
@@ -38,7 +40,11 @@ class Supervisor {
     thread_ = std::thread([this] { loop(); });
   }
   ~Supervisor() {
-    done_.store(true);
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      done_ = true;
+    }
+    wake_.notify_one();  // the run is over: do not wait out the polling period
     thread_.join();
   }
   bool interrupted() const { return interrupted_; }
@@ -46,7 +52,8 @@ class Supervisor {
  private:
   void loop() {
     int handled = 0;
-    while (!done_.load()) {
+    std::unique_lock<std::mutex> lock(m_);
+    while (!done_) {
       int r = requests_.load();
       if (r > handled) {
         handled = r;
@@ -62,7 +69,7 @@ class Supervisor {
         shared_.wake_all();
       }
       if (watchdog_ns_ > 0) check_stalls();
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      wake_.wait_for(lock, std::chrono::milliseconds(20));
     }
   }
 
@@ -94,7 +101,9 @@ class Supervisor {
   std::vector<std::unique_ptr<EdgeQueue>>& queues_;
   std::atomic<int>& requests_;
   int64_t watchdog_ns_;
-  std::atomic<bool> done_{false};
+  std::mutex m_;
+  std::condition_variable wake_;
+  bool done_ = false;
   bool interrupted_ = false;
   std::set<std::pair<NodeRunner*, int64_t>> reported_;
   std::thread thread_;
