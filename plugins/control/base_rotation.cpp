@@ -25,15 +25,9 @@ class BaseRotation : public Node {
   }
 
   void start(const Params& p) override {
-    double kp = p.get<double>("kp"), ki = p.get<double>("ki");
-    if (const std::string f = p.get<std::string>("gains_file"); !f.empty()) {
-      const GainsFile g = GainsFile::load_yaml(f);
-      if (!g.rotation.present)
-        throw std::runtime_error(f + ": base_rotation needs the 'rotation: {kp, ki}' section");
-      kp = g.rotation.kp, ki = g.rotation.ki;
-    }
+    const GainsFile::Pi gains = pi_gains(p, &GainsFile::rotation, "rotation", "base_rotation");
     const double wmax = p.get<double>("max_angular");
-    pi_ = PiController(kp, ki, wmax);
+    pi_ = PiController(gains.kp, gains.ki, wmax);
     limiter_ = SlewLimiter({wmax, -wmax, p.get<double>("max_angular_accel")});
     deadband_ = p.get<double>("deadband_deg") * M_PI / 180;
     default_T_ = p.get<double>("default_period");

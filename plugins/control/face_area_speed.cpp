@@ -33,15 +33,9 @@ class FaceAreaSpeed : public Node {
   }
 
   void start(const Params& p) override {
-    double kp = p.get<double>("kp"), ki = p.get<double>("ki");
-    if (const std::string f = p.get<std::string>("gains_file"); !f.empty()) {
-      const GainsFile g = GainsFile::load_yaml(f);
-      if (!g.speed.present)
-        throw std::runtime_error(f + ": face_area_speed needs the 'speed: {kp, ki}' section");
-      kp = g.speed.kp, ki = g.speed.ki;
-    }
+    const GainsFile::Pi gains = pi_gains(p, &GainsFile::speed, "speed", "face_area_speed");
     const double vmax = p.get<double>("max_linear");
-    pi_ = PiController(kp, ki, vmax);
+    pi_ = PiController(gains.kp, gains.ki, vmax);
     limiter_ = SlewLimiter({vmax, -p.get<double>("max_reverse"), p.get<double>("max_linear_accel")});
     ref_ = p.get<double>("ref_area");
     distance_error_ = p.get<std::string>("error") == "relative_distance";
