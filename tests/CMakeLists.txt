@@ -1,12 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Helpers every test may include (scratch folders).
+set(TETHER_TEST_COMMON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/common)
+
 # tether_add_test(NAME SOURCES ... [LIBRARIES ...] [LABELS ...])
 # A GoogleTest executable whose cases are each registered with CTest. Tests find the shared
 # data folder through TETHER_SHARED_DATA and the built plugins through TETHER_PLUGIN_PATH.
 function(tether_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${TETHER_TEST_COMMON_DIR})
   target_link_libraries(${name} PRIVATE tether::tether GTest::gtest GTest::gtest_main ${T_LIBRARIES})
   target_compile_definitions(${name} PRIVATE
     TETHER_SHARED_DATA="${TETHER_SHARED_DATA}"

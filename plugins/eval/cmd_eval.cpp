@@ -249,6 +249,29 @@ void register_collector() {
   if (!PluginRegistry::global().find(kCollector)) tether_register_plugin(&record);
 }
 
+// Creates the output folder up front (so a bad --out fails before a long run) and removes it
+// again if the run fails and it is still empty: a failed eval leaves no stray folder behind.
+class OutputFolder {
+ public:
+  explicit OutputFolder(const fs::path& dir) : dir_(dir) {
+    std::error_code ec;
+    const bool existed = fs::exists(dir_, ec);
+    fs::create_directories(dir_, ec);
+    if (ec || !fs::is_directory(dir_))
+      bad_input("--out " + dir_.string() + ": cannot create folder");
+    created_ = !existed;
+  }
+  ~OutputFolder() {
+    std::error_code ec;
+    if (created_ && !kept_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+  }
+  void keep() { kept_ = true; }
+
+ private:
+  fs::path dir_;
+  bool created_ = false, kept_ = false;
+};
+
 void eval(const Args& a) {
   cli::load_plugins();
   register_collector();
@@ -269,9 +292,7 @@ void eval(const Args& a) {
   }
   size_t frames = seq.size();
   if (a.max_frames > 0) frames = std::min(frames, static_cast<size_t>(a.max_frames));
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  if (ec || !fs::is_directory(a.out)) bad_input("--out " + a.out + ": cannot create folder");
+  OutputFolder out_folder(a.out);
 
   std::vector<Run> runs;
   runs.push_back(run_graph(a, seq, frames));
@@ -298,6 +319,7 @@ void eval(const Args& a) {
                        {"fps", r.seconds > 0 ? frames / r.seconds : 0.0},
                        {"frames_lost", s.frames_lost}});
   }
+  out_folder.keep();
   write_outputs(a.out, seq, frames, runs, scores);
   nlohmann::ordered_json summary{{"sequence", fs::path(seq.dir).filename().string()},
                          {"results", results}};

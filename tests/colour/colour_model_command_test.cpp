@@ -9,6 +9,7 @@
 
 #include "gaussian_colour_model.hpp"
 #include "synthetic_scene.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace tether::colour;
@@ -27,7 +28,7 @@ std::string read(const fs::path& p) {
 }
 
 struct Dir {
-  fs::path path = fs::temp_directory_path() / ("tether_colour_model_" + std::to_string(::getpid()));
+  fs::path path = tether_test::scratch_dir() / "colour_model";
   Dir() {
     fs::remove_all(path);
     fs::create_directories(path);

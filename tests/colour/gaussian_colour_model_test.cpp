@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "gaussian_colour_model.hpp"
+#include "scratch.hpp"
 
 using namespace tether::colour;
 namespace fs = std::filesystem;
@@ -19,7 +20,7 @@ GaussianColourModel model(double r, double g, double vrr, double vrg, double vgg
   return m;
 }
 fs::path temp(const std::string& name) {
-  return fs::temp_directory_path() / ("tether_colour_" + std::to_string(::getpid()) + "_" + name);
+  return tether_test::scratch_dir() / name;
 }
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "control_laws.hpp"
+#include "scratch.hpp"
 
 using namespace tether::control;
 
@@ -73,7 +74,7 @@ TEST(SlewLimiter, ClampsSpeedAndAcceleration) {
 }
 
 TEST(GainsFile, ReadsTheContractAndRoundTrips) {
-  const auto p = std::filesystem::temp_directory_path() / "tether_gains_test.yaml";
+  const auto p = std::filesystem::path(tether_test::scratch_path("gains.yaml"));
   std::ofstream(p) << "pan: {kp: 1.2, kd: 0.1}\ntilt: {kp: 0.9, kd: 0.05}\n"
                       "rotation: {kp: 0.7, ki: 0.02}\nspeed: {kp: 0.4, ki: 0.01}\n";
   GainsFile g = GainsFile::load_yaml(p.string());
@@ -88,7 +89,7 @@ TEST(GainsFile, ReadsTheContractAndRoundTrips) {
 }
 
 TEST(GainsFile, BadFilesNameFileLineAndKey) {
-  const auto p = std::filesystem::temp_directory_path() / "tether_gains_bad.yaml";
+  const auto p = std::filesystem::path(tether_test::scratch_path("gains_bad.yaml"));
   auto error = [&](const std::string& text) {
     std::ofstream(p) << text;
     try {

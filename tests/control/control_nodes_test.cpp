@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "../filters/scripted_nodes.hpp"
+#include "scratch.hpp"
 
 using namespace tether;
 using ttest::missed;
@@ -141,7 +142,7 @@ TEST(PanTiltPd, LostTargetDeceleratesToRest) {
 }
 
 TEST(PanTiltPd, GainsFileOverridesParams) {
-  const auto p = std::filesystem::temp_directory_path() / "tether_pt_gains.yaml";
+  const auto p = std::filesystem::path(tether_test::scratch_path("pt_gains.yaml"));
   std::ofstream(p) << "pan: {kp: 0.5, kd: 0}\ntilt: {kp: 0.0, kd: 0}\n";
   steady_script(420, 96, 2);
   auto r = run_chain("pan_tilt_pd", "target",
@@ -281,7 +282,7 @@ TEST(CommandLog, WritesCsvAndRejectsUnwritablePaths) {
     o.deterministic = true;
     return rt.run(o);
   };
-  const auto p = std::filesystem::temp_directory_path() / "tether_command_log.csv";
+  const auto p = std::filesystem::path(tether_test::scratch_path("command_log.csv"));
   steady_script(400, 96, 4);
   auto r = run_log(p.string());
   ASSERT_TRUE(r.ok) << r.error;

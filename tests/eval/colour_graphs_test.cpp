@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/videoio.hpp>
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace tether;
@@ -68,8 +69,7 @@ int video_frames(const fs::path& p) {
 
 TEST(ColourGraphs, TrackVideoGraphRunsOnCrossingAndSmoothsTheDetections) {
   // The graph file, plus a CSV of the raw detections beside the filtered ones.
-  const fs::path out = fs::temp_directory_path() / "tether_colour_graph_crossing";
-  fs::remove_all(out);
+  const fs::path out = tether_test::scratch_dir() / "colour_graph_crossing";
   auto& reg = PluginRegistry::global();
   reg.load_default();
   Diagnostics d;
@@ -110,8 +110,7 @@ TEST(ColourGraphs, TrackVideoGraphRunsOnCrossingAndSmoothsTheDetections) {
 }
 
 TEST(ColourGraphs, TrackVideoGraphRunsOnTheSampleVideo) {
-  const fs::path out = fs::temp_directory_path() / "tether_colour_graph_vtest";
-  fs::remove_all(out);
+  const fs::path out = tether_test::scratch_dir() / "colour_graph_vtest";
   auto r = run_graph("colour_track_video.yaml",
                      {"src.max_frames=40", "overlay.path=" + (out / "overlay.avi").string(),
                       "csv.path=" + (out / "targets.csv").string()});
@@ -121,7 +120,7 @@ TEST(ColourGraphs, TrackVideoGraphRunsOnTheSampleVideo) {
 }
 
 TEST(ColourGraphs, FollowGraphValidatesAndCommandsOnTheSampleVideo) {
-  const fs::path out = fs::temp_directory_path() / "tether_colour_follow";
+  const fs::path out = tether_test::scratch_dir() / "colour_follow";
   fs::create_directories(out);
   auto r = run_graph("colour_follow.yaml",
                      {"cam.path=" + kData + "/video/vtest.avi", "cam.device=-1", "cam.width=0",
@@ -143,7 +142,8 @@ TEST(ColourGraphs, FollowGraphValidatesAndCommandsOnTheSampleVideo) {
 TEST(ColourGraphs, MissingKalmanModelFileIsAClearError) {
   auto r = run_graph("colour_track_video.yaml",
                      {"src.max_frames=2", "kf.model_file=/nonexistent/kalman.yaml",
-                      "overlay.path=/tmp/tether_x.avi", "csv.path=/tmp/tether_x.csv"});
+                      "overlay.path=" + tether_test::scratch_path("x.avi"),
+                      "csv.path=" + tether_test::scratch_path("x.csv")});
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("/nonexistent/kalman.yaml"), std::string::npos) << r.error;
   r = run_graph("colour_track_video.yaml", {"kf.window_scale=wide"});

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -41,8 +42,7 @@ const std::string kGraph = std::string(TETHER_SOURCE_DIR) + "/graphs/colour_trac
 }  // namespace
 
 TEST(EvalCommand, ScoresTheColourGraphAndKcfOnCrossing) {
-  const fs::path out = fs::temp_directory_path() / "tether_eval_test";
-  fs::remove_all(out);
+  const fs::path out = tether_test::scratch_dir() / "eval";
   const Output o = tether("eval --graph " + kGraph + " --sequence " + kCrossing + " --out " +
                           out.string() + " --baseline kcf,csrt");
   ASSERT_EQ(o.status, 0) << o.out;
@@ -99,11 +99,19 @@ TEST(EvalCommand, BadInputsExitWithCodeTwo) {
   EXPECT_EQ(o.status, 2) << o.out;
   EXPECT_NE(o.out.find("unknown baseline tracker 'siamfc'"), std::string::npos) << o.out;
 
-  const fs::path g = fs::temp_directory_path() / "tether_eval_no_tracker.yaml";
+  const fs::path g = tether_test::scratch_dir() / "eval_no_tracker.yaml";
   std::ofstream(g) << "nodes:\n  src: {plugin: otb_source, params: {path: x}}\n"
-                      "  csv: {plugin: target_csv_writer, params: {path: /tmp/t.csv}}\n"
-                      "edges:\n  - src.truth -> csv.target\n";
-  o = tether("eval --graph " + g.string() + " --sequence " + kCrossing);
+                    << "  csv: {plugin: target_csv_writer, params: {path: "
+                    << tether_test::scratch_path("t.csv") << "}}\n"
+                    << "edges:\n  - src.truth -> csv.target\n";
+  const fs::path never = tether_test::scratch_dir() / "never";
+  o = tether("eval --graph " + g.string() + " --sequence " + kCrossing + " --out " +
+             never.string());
   EXPECT_EQ(o.status, 2) << o.out;
   EXPECT_NE(o.out.find("--output NODE.PORT"), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(never)) << "a failed eval leaves no empty output folder";
+
+  o = tether("eval --graph " + kGraph + " --sequence " + kCrossing + " --out /proc/tether_eval");
+  EXPECT_EQ(o.status, 2) << o.out;
+  EXPECT_NE(o.out.find("/proc/tether_eval: cannot create folder"), std::string::npos) << o.out;
 }

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "kalman_cv_model.hpp"
+#include "scratch.hpp"
 
 using tether::filters::KalmanCv;
 using tether::filters::KalmanCvModel;
@@ -21,9 +22,9 @@ KalmanCvModel model(double q, double r) {
 }
 
 std::string temp_file(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("tether_kalman_" + name);
+  const std::string p = tether_test::scratch_path(name);
   std::ofstream(p) << text;
-  return p.string();
+  return p;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "scripted_nodes.hpp"
+#include "scratch.hpp"
 
 using namespace tether;
 using ttest::missed;
@@ -175,7 +176,7 @@ TEST(KalmanCvNode, GateRejectsJumpsToAnotherFace) {
 }
 
 TEST(KalmanCvNode, ReadsTheModelFile) {
-  const auto path = std::filesystem::temp_directory_path() / "tether_kalman_node_model.yaml";
+  const auto path = std::filesystem::path(tether_test::scratch_path("kalman_node_model.yaml"));
   std::ofstream(path) << "model: constant_velocity\nq: [1.0e-6, 1.0e-6]\nr: [1.0e6, 1.0e6]\n";
   script().clear();
   for (int i = 0; i < 20; ++i) script().push_back({i * 33 * kMs, target_at(0, 0)});
@@ -193,7 +194,7 @@ TEST(KalmanCvNode, BadModelInputsFailWithClearErrors) {
   EXPECT_FALSE(o.result.ok);
   EXPECT_NE(o.result.error.find("/nonexistent/kalman.yaml"), std::string::npos) << o.result.error;
 
-  const auto bad = std::filesystem::temp_directory_path() / "tether_kalman_node_bad.yaml";
+  const auto bad = std::filesystem::path(tether_test::scratch_path("kalman_node_bad.yaml"));
   std::ofstream(bad) << "model: constant_velocity\nq: [fast, 1]\nr: [1, 1]\n";
   o = run_filter({{"model_file", bad.string()}});
   EXPECT_FALSE(o.result.ok);

@@ -11,6 +11,7 @@
 
 #include "control_laws.hpp"
 #include "kalman_cv_model.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -35,7 +36,7 @@ std::string slurp(const std::string& p) {
   return s.str();
 }
 
-const fs::path kDir = fs::temp_directory_path() / "tether_fit_cli";
+const fs::path kDir = tether_test::scratch_dir();
 
 CliRun run_tether(const std::string& args) {
   fs::create_directories(kDir);

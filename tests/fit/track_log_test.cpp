@@ -11,6 +11,7 @@
 #include "message_codec.hpp"
 #include "schemas.hpp"
 #include "track_readers.hpp"
+#include "scratch.hpp"
 
 using namespace tether::fit;
 namespace rec = tether::record;
@@ -19,7 +20,7 @@ namespace {
 
 // Writes a simulated track as the detector's Target stream, plus a filtered stream.
 std::string write_log(const TrackSet& data, const std::string& name, bool second_channel) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  const std::string path = tether_test::scratch_path(name);
   rec::McapWriter w(path);
   const uint16_t schema = w.add_schema("tether.Target", "jsonschema", rec::schema_text("tether.Target"));
   const uint16_t det = w.add_channel(schema, "det.target", "json", {{"tether_type", "Target"}});

@@ -7,13 +7,14 @@
 #include <fstream>
 
 #include "track_readers.hpp"
+#include "scratch.hpp"
 
 using namespace tether::fit;
 
 namespace {
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("tether_fit_" + name)).string();
+  const std::string path = tether_test::scratch_path(name);
   std::ofstream(path) << text;
   return path;
 }

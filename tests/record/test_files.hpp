@@ -1,46 +1,15 @@
-// Scratch files for the record tests: in tmpfs where there is one (the truncation tests
-// rewrite a file thousands of times), removed when the test program ends.
+// Scratch files for the record tests (the truncation tests rewrite a file thousands of times,
+// so tmpfs matters here): the shared per-process scratch folder.
 #pragma once
 
-#include <gtest/gtest.h>
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
-#include <string>
+#include "scratch.hpp"
 
 namespace rtest {
 
-inline std::filesystem::path scratch_dir() {
-  namespace fs = std::filesystem;
-  static const fs::path dir = [] {
-    const fs::path base = fs::exists("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
-    fs::path d = base / ("tether_record_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    struct Cleanup : ::testing::Environment {
-      explicit Cleanup(fs::path p) : p_(std::move(p)) {}
-      void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(p_, ec);
-      }
-      fs::path p_;
-    };
-    ::testing::AddGlobalTestEnvironment(new Cleanup(d));  // gtest owns it
-    return d;
-  }();
-  return dir;
-}
+using tether_test::scratch_dir;
+using tether_test::slurp;
+using tether_test::spit;
 
-inline std::string temp_path(const std::string& name) { return (scratch_dir() / name).string(); }
-
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-inline void spit(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary)
-      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+inline std::string temp_path(const std::string& name) { return tether_test::scratch_path(name); }
 
 }  // namespace rtest

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/videoio.hpp>
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace tether;
@@ -46,8 +47,7 @@ RunResult record(const std::string& video, const std::string& csv, int frames,
 }  // namespace
 
 TEST(Sinks, OverlayVideoAndCsvHoldEveryFrame) {
-  const fs::path dir = fs::temp_directory_path() / "tether_sinks_test" / "nested";
-  fs::remove_all(dir.parent_path());
+  const fs::path dir = tether_test::scratch_dir() / "sinks" / "nested";
   const std::string video = (dir / "overlay.avi").string(), csv = (dir / "targets.csv").string();
   auto r = record(video, csv, 12);
   ASSERT_TRUE(r.ok) << r.error;
@@ -80,15 +80,15 @@ TEST(Sinks, OverlayVideoAndCsvHoldEveryFrame) {
 }
 
 TEST(Sinks, UnwritablePathsAreClearErrors) {
-  auto r = record("/proc/tether/x.avi", "/tmp/tether_ok.csv", 2);
+  auto r = record("/proc/tether/x.avi", tether_test::scratch_path("ok.csv"), 2);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("/proc/tether"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("cannot be created"), std::string::npos) << r.error;
 
-  r = record("/tmp/tether_ok.avi", fs::temp_directory_path().string(), 2);
+  r = record(tether_test::scratch_path("ok.avi"), tether_test::scratch_dir().string(), 2);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("is a folder"), std::string::npos) << r.error;
 
-  r = record("/tmp/tether_ok.avi", "", 2);
+  r = record(tether_test::scratch_path("ok.avi"), "", 2);
   EXPECT_FALSE(r.ok);  // required path
 }

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "otb_sequence.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using tether::video::OtbSequence;
@@ -14,8 +15,7 @@ namespace {
 
 // A sequence of `n` small images with `gt` as its groundtruth_rect.txt.
 fs::path make_sequence(const std::string& name, int n, const std::string& gt) {
-  fs::path dir = fs::temp_directory_path() / ("tether_otb_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  fs::path dir = tether_test::scratch_dir() / ("otb_" + name);
   fs::create_directories(dir / "img");
   for (int i = 1; i <= n; ++i) {
     cv::Mat img(12, 16, CV_8UC3, cv::Scalar(10 * i, 20, 30));

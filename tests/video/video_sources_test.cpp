@@ -11,6 +11,7 @@
 #include <tether/plugin.hpp>
 #include <tether/runtime.hpp>
 #include <tether/types.hpp>
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace tether;
@@ -111,7 +112,7 @@ TEST(VideoSource, NativeSizeAndFpsOverride) {
 
 TEST(VideoSource, LoopsAShortFile) {
   // A 3-frame file written here, looped to 7 frames.
-  const fs::path file = fs::temp_directory_path() / ("tether_loop_" + std::to_string(::getpid()) + ".avi");
+  const fs::path file = tether_test::scratch_dir() / "loop.avi";
   {
     cv::VideoWriter w(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, {64, 48});
     ASSERT_TRUE(w.isOpened());
@@ -178,8 +179,7 @@ TEST(OtbSource, FirstFrameAndMaxFrames) {
 }
 
 TEST(OtbSource, UnreadableImageFailsNamingTheFile) {
-  fs::path dir = fs::temp_directory_path() / ("tether_otb_src_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  fs::path dir = tether_test::scratch_dir() / "otb_src";
   fs::create_directories(dir / "img");
   cv::imwrite((dir / "img" / "0001.jpg").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(90)));
   std::ofstream(dir / "img" / "0002.jpg") << "garbage";
@@ -193,8 +193,7 @@ TEST(OtbSource, UnreadableImageFailsNamingTheFile) {
 }
 
 TEST(OtbSource, MalformedGroundTruthFailsAtStart) {
-  fs::path dir = fs::temp_directory_path() / ("tether_otb_gt_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  fs::path dir = tether_test::scratch_dir() / "otb_gt";
   fs::create_directories(dir / "img");
   cv::imwrite((dir / "img" / "0001.jpg").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(90)));
   std::ofstream(dir / "groundtruth_rect.txt") << "1;2;x;4\n";
