@@ -58,7 +58,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; any usage error is bad input, exit code 2 like the rest
+    // (CLI11's own codes, 105 and up, mean nothing to scripts).
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const tether::cli::ExitRequest& r) {
     return r.code;
   } catch (const std::exception& e) {

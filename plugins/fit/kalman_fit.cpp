@@ -42,142 +42,211 @@ double value_of(const J& v) {
 
 // -log L per scored detection: the scale of the objective does not grow with the data. A
 // non-finite value (overflow far from the optimum) is refused, so the line search backs off.
-// With R diagonal the axes separate (CvAxisFilter): scalar filters, half the parameters each,
-// several times less work than the 2x2 blocks; the sum is the same -log L.
-template <int N>
-struct MeanNll {
+
+// Full R: the 2x2 block filter over theta = [log qx, log qy, log Rxx, log Ryy, atanh rho].
+struct FullNll {
   const TrackSet* data;
   double scale;
   template <typename T>
   bool operator()(const T* theta, T* cost) const {
+    *cost = negative_log_likelihood(*data, noise_from(theta, true)) * T(scale);
+    return std::isfinite(value_of(*cost));
+  }
+};
+
+// Diagonal R: -log L splits exactly into an x and a y part (CvAxisFilter), so each axis is its
+// own problem over theta = [log q, log r]: scalar filters, two parameters, fewer iterations.
+struct AxisNll {
+  const TrackSet* data;
+  int axis;
+  double scale;
+  template <typename T>
+  bool operator()(const T* theta, T* cost) const {
     using std::exp;
-    if (N == 4)
-      *cost = (axis_negative_log_likelihood(*data, 0, exp(theta[0]), exp(theta[2])) +
-               axis_negative_log_likelihood(*data, 1, exp(theta[1]), exp(theta[3]))) *
-              T(scale);
-    else
-      *cost = negative_log_likelihood(*data, noise_from(theta, true)) * T(scale);
+    *cost = axis_negative_log_likelihood(*data, axis, exp(theta[0]), exp(theta[1])) * T(scale);
     return std::isfinite(value_of(*cost));
   }
 };
 
 // The moments give R well but q poorly when the noise dominates second differences (q T^3 <<
-// r): scan q per axis on the likelihood itself, R held, and start from the best.
-void scan_q(const TrackSet& data, double* theta) {
-  for (int a = 0; a < 2; ++a) {
-    const double centre = theta[a], r = std::exp(theta[2 + a]);
-    double best = INFINITY;
-    for (int k = -12; k <= 12; ++k) {
-      const double t = centre + k * std::log(3.0);
-      const double v = axis_negative_log_likelihood(data, a, std::exp(t), r);
-      if (v < best) best = v, theta[a] = t;
-    }
+// r): search log q on the likelihood itself, R held, and start from the best. Coarse steps of
+// a factor 9 over 9^+-6, then the neighbours a factor 3 either side: 15 evaluations.
+double scan_log_q(const TrackSet& data, int axis, double log_q, double r) {
+  auto nll = [&](double t) { return axis_negative_log_likelihood(data, axis, std::exp(t), r); };
+  double best_t = log_q, best = INFINITY;
+  for (int k = -6; k <= 6; ++k) {
+    const double t = log_q + k * std::log(9.0), v = nll(t);
+    if (v < best) best = v, best_t = t;
   }
+  const double centre = best_t;
+  for (int k : {-1, 1}) {
+    const double t = centre + k * std::log(3.0), v = nll(t);
+    if (v < best) best = v, best_t = t;
+  }
+  return best_t;
 }
 
 class Progress : public ceres::IterationCallback {
  public:
-  explicit Progress(const std::function<void(int, double)>& f) : f_(f) {}
+  Progress(const std::function<void(int, double)>& f, int first, double offset)
+      : f_(f), first_(first), offset_(offset) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    if (f_) f_(s.iteration, s.cost);
+    if (f_) f_(first_ + s.iteration, s.cost + offset_);
     return ceres::SOLVER_CONTINUE;
   }
 
  private:
   const std::function<void(int, double)>& f_;
+  int first_;
+  double offset_;
 };
 
+// One minimisation and its observed information (the Hessian of the total -log L in theta).
 template <int N>
-KalmanFitResult solve(const TrackSet& data, const KalmanFitOptions& o, int terms) {
-  KalmanFitResult r;
-  r.terms = terms;
-  r.initial_guess = moment_estimate(data);
-  double theta[5] = {std::log(r.initial_guess.q(0)), std::log(r.initial_guess.q(1)),
-                     std::log(r.initial_guess.R(0, 0)), std::log(r.initial_guess.R(1, 1)), 0};
-  scan_q(data, theta);
-  r.initial_guess = model_from(theta, false);
-  const MeanNll<N> f{&data, 1.0 / terms};
-  f(theta, &r.initial_negative_log_likelihood);
-  r.initial_negative_log_likelihood *= terms;
+struct Minimum {
+  Eigen::Matrix<double, N, N> cov;  ///< inverse observed information
+  bool information_ok = false, converged = false;
+  int iterations = 0;
+  double nll = 0;  ///< per scored detection, at the optimum
+  std::string report;
+};
 
+// `theta` in: the start; out: the optimum. Progress reports iterations from `first_iteration`
+// and costs plus `cost_offset` (the other axis's share of -log L).
+template <int N, typename F>
+Minimum<N> minimise(const F& f, int terms, double* theta, const KalmanFitOptions& o,
+                    int first_iteration, double cost_offset) {
+  Minimum<N> m;
   // -log L is a smooth scalar, not a sum of squares: Ceres' gradient solver (BFGS) with
   // automatic derivatives; the problem takes ownership of the function (Ceres' API).
-  ceres::GradientProblem problem(new ceres::AutoDiffFirstOrderFunction<MeanNll<N>, N>(
-      new MeanNll<N>(f)));
+  ceres::GradientProblem problem(new ceres::AutoDiffFirstOrderFunction<F, N>(new F(f)));
   ceres::GradientProblemSolver::Options options;
   options.line_search_direction_type = ceres::BFGS;
   options.max_num_iterations = o.max_iterations;
-  options.function_tolerance = 1e-12;
+  // A relative change of 1e-10 in -log L per detection is far below a standard error (which
+  // moves the total by 1/2); the Newton polish below checks convergence statistically.
+  options.function_tolerance = 1e-10;
   options.gradient_tolerance = 1e-9;
   options.parameter_tolerance = 1e-10;
-  Progress progress(o.progress);
+  Progress progress(o.progress, first_iteration, cost_offset);
   options.callbacks.push_back(&progress);
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(options, problem, theta, &summary);
-  r.iterations = static_cast<int>(summary.iterations.size());
-  r.solver_report = summary.BriefReport();
+  m.iterations = static_cast<int>(summary.iterations.size());
+  m.report = summary.BriefReport();
 
-  // Observed information: Hessian of -log L in theta, by central differences of the exact
-  // gradient. Convergence is judged statistically: the Newton step H^-1 g left must be far
-  // below the standard errors (Ceres stops on a stalled line search too). Up to a few Newton
-  // steps polish the optimum when it is not.
-  Eigen::Matrix<double, N, N> H, cov;
-  Eigen::Matrix<double, N, 1> g;
-  bool information_ok = false;
+  // Observed information by central differences of the exact gradient. Convergence is judged
+  // statistically: the Newton step H^-1 g left must be far below the standard errors (Ceres
+  // stops on a stalled line search too). Up to a few Newton steps polish the optimum.
   for (int polish = 0; polish < 4; ++polish) {
+    Eigen::Matrix<double, N, N> H;
+    Eigen::Matrix<double, N, 1> g;
     double c, gp[N], gm[N], g0[N];
     problem.Evaluate(theta, &c, g0);
     const double h = 1e-4;
     for (int j = 0; j < N; ++j) {
-      double tp[5], tm[5];
-      std::copy(theta, theta + 5, tp);
-      std::copy(theta, theta + 5, tm);
+      double tp[N], tm[N];
+      std::copy(theta, theta + N, tp);
+      std::copy(theta, theta + N, tm);
       tp[j] += h;
       tm[j] -= h;
       problem.Evaluate(tp, &c, gp);
       problem.Evaluate(tm, &c, gm);
-        for (int i = 0; i < N; ++i) H(i, j) = (gp[i] - gm[i]) / (2 * h) * terms;
+      for (int i = 0; i < N; ++i) H(i, j) = (gp[i] - gm[i]) / (2 * h) * terms;
       g(j) = g0[j] * terms;
     }
     H = (0.5 * (H + H.transpose())).eval();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(H);
-    information_ok = eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() > 0;
-    if (!information_ok) break;
-    cov = H.inverse();
-    const Eigen::Matrix<double, N, 1> step = cov * g;
-    const double rel = (step.array().abs() / cov.diagonal().array().sqrt()).maxCoeff();
-    r.converged = rel < 0.01;
-    if (r.converged) break;
-    double trial[5];
-    std::copy(theta, theta + 5, trial);
+    m.information_ok = eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() > 0;
+    if (!m.information_ok) break;
+    m.cov = H.inverse();
+    const Eigen::Matrix<double, N, 1> step = m.cov * g;
+    const double rel = (step.array().abs() / m.cov.diagonal().array().sqrt()).maxCoeff();
+    m.converged = rel < 0.01;
+    if (m.converged) break;
+    double trial[N];
+    std::copy(theta, theta + N, trial);
     for (int i = 0; i < N; ++i) trial[i] -= step(i);
     double c_new;
     problem.Evaluate(trial, &c_new, gp);
     if (!(c_new <= c)) break;  // Newton does not help here: keep Ceres' point
-    std::copy(trial, trial + 5, theta);
-    r.iterations += 1;
+    std::copy(trial, trial + N, theta);
+    m.iterations += 1;
   }
-  r.model = model_from(theta, N == 5);
-  {
-    double c;
-    problem.Evaluate(theta, &c, nullptr);
-    r.negative_log_likelihood = c * terms;
+  problem.Evaluate(theta, &m.nll, nullptr);
+  return m;
+}
+
+KalmanFitResult solve_diagonal(const TrackSet& data, const KalmanFitOptions& o, int terms) {
+  KalmanFitResult r;
+  r.terms = terms;
+  const filters::KalmanCvModel moments = moment_estimate(data);
+  double theta[2][2];
+  double start_nll[2];
+  for (int a = 0; a < 2; ++a) {
+    const double rr = moments.R(a, a);
+    theta[a][0] = scan_log_q(data, a, std::log(moments.q(a)), rr);
+    theta[a][1] = std::log(rr);
+    AxisNll{&data, a, 1.0 / terms}(theta[a], &start_nll[a]);
   }
-  if (information_ok) {
-    // Reported values g = [qx, qy, Rxx, Ryy, Rxy] and their Jacobian in theta.
-    Eigen::Matrix<double, 5, N> J = Eigen::Matrix<double, 5, N>::Zero();
-    for (int i = 0; i < 4; ++i) J(i, i) = std::exp(theta[i]);
-    if (N == 5) {
-      const double rx = std::exp(theta[2]), ry = std::exp(theta[3]), rho = std::tanh(theta[4]);
-      const double rxy = rho * std::sqrt(rx * ry);
-      J(4, 2) = 0.5 * rxy;  // d rxy / d log rx
-      J(4, 3) = 0.5 * rxy;
-      J(4, N - 1) = (1 - rho * rho) * std::sqrt(rx * ry);
+  r.initial_guess.q << std::exp(theta[0][0]), std::exp(theta[1][0]);
+  r.initial_guess.R = Eigen::Vector2d(std::exp(theta[0][1]), std::exp(theta[1][1])).asDiagonal();
+  r.initial_negative_log_likelihood = (start_nll[0] + start_nll[1]) * terms;
+
+  Minimum<2> m[2];
+  r.converged = true;
+  for (int a = 0; a < 2; ++a) {
+    // While x is fitted, y still sits at its start; then x at its optimum.
+    const double other = a == 0 ? start_nll[1] : m[0].nll;
+    m[a] = minimise<2>(AxisNll{&data, a, 1.0 / terms}, terms, theta[a], o, r.iterations, other);
+    r.iterations += m[a].iterations;
+    r.converged = r.converged && m[a].converged;
+    r.solver_report += std::string(a == 0 ? "x: " : "; y: ") + m[a].report;
+  }
+  r.model.q << std::exp(theta[0][0]), std::exp(theta[1][0]);
+  r.model.R = Eigen::Vector2d(std::exp(theta[0][1]), std::exp(theta[1][1])).asDiagonal();
+  r.negative_log_likelihood = (m[0].nll + m[1].nll) * terms;
+  if (m[0].information_ok && m[1].information_ok) {
+    // d value / d log value = value: the delta method on each axis's 2x2 block.
+    for (int a = 0; a < 2; ++a) {
+      r.q_stderr(a) = std::exp(theta[a][0]) * std::sqrt(m[a].cov(0, 0));
+      r.r_stderr(a) = std::exp(theta[a][1]) * std::sqrt(m[a].cov(1, 1));
     }
-    const Eigen::Matrix<double, 5, 5> G = J * cov * J.transpose();
+  }
+  return r;
+}
+
+KalmanFitResult solve_full(const TrackSet& data, const KalmanFitOptions& o, int terms) {
+  // Start from the diagonal fit: the correlation is a small correction on it.
+  KalmanFitOptions quiet = o;
+  quiet.progress = nullptr;
+  const KalmanFitResult diagonal = solve_diagonal(data, quiet, terms);
+  KalmanFitResult r;
+  r.terms = terms;
+  r.initial_guess = diagonal.initial_guess;
+  r.initial_negative_log_likelihood = diagonal.initial_negative_log_likelihood;
+  double theta[5] = {std::log(diagonal.model.q(0)), std::log(diagonal.model.q(1)),
+                     std::log(diagonal.model.R(0, 0)), std::log(diagonal.model.R(1, 1)), 0};
+  const FullNll f{&data, 1.0 / terms};
+  const Minimum<5> m = minimise<5>(f, terms, theta, o, 0, 0);
+  r.iterations = diagonal.iterations + m.iterations;
+  r.converged = m.converged;
+  r.solver_report = m.report;
+  r.model = model_from(theta, true);
+  r.negative_log_likelihood = m.nll * terms;
+  if (m.information_ok) {
+    // Reported values g = [qx, qy, Rxx, Ryy, Rxy] and their Jacobian in theta.
+    Eigen::Matrix<double, 5, 5> J = Eigen::Matrix<double, 5, 5>::Zero();
+    for (int i = 0; i < 4; ++i) J(i, i) = std::exp(theta[i]);
+    const double rx = std::exp(theta[2]), ry = std::exp(theta[3]), rho = std::tanh(theta[4]);
+    const double rxy = rho * std::sqrt(rx * ry);
+    J(4, 2) = 0.5 * rxy;  // d rxy / d log rx
+    J(4, 3) = 0.5 * rxy;
+    J(4, 4) = (1 - rho * rho) * std::sqrt(rx * ry);
+    const Eigen::Matrix<double, 5, 5> G = J * m.cov * J.transpose();
     r.q_stderr << std::sqrt(G(0, 0)), std::sqrt(G(1, 1));
     r.r_stderr << std::sqrt(G(2, 2)), std::sqrt(G(3, 3));
-    if (N == 5) r.rxy_stderr = std::sqrt(G(4, 4));
+    r.rxy_stderr = std::sqrt(G(4, 4));
   }
   return r;
 }
@@ -267,7 +336,7 @@ KalmanFitResult fit_kalman(const TrackSet& data, const KalmanFitOptions& options
                          " track(s); a track needs at least 3 detections (2 start the "
                          "filter, the rest are scored)");
   }
-  return options.full_R ? solve<5>(data, options, terms) : solve<4>(data, options, terms);
+  return options.full_R ? solve_full(data, options, terms) : solve_diagonal(data, options, terms);
 }
 
 }  // namespace tether::fit

@@ -10,12 +10,11 @@ std::string prefix(const std::string& file, int line) {
   return line > 0 ? file + ":" + std::to_string(line) + ": " : file + ": ";
 }
 
-// Drops leading and trailing misses: they carry no information for the filter.
-std::vector<Detection> trimmed(std::vector<Detection> steps) {
-  auto first = std::find_if(steps.begin(), steps.end(), [](const Detection& d) { return d.present; });
-  if (first == steps.end()) return {};
-  auto last = std::find_if(steps.rbegin(), steps.rend(), [](const Detection& d) { return d.present; });
-  return std::vector<Detection>(first, last.base());
+// Drops leading and trailing misses of steps[begin, end): they carry no information for the
+// filter. Narrows the range in place; the steps are not copied.
+void trim(const std::vector<Detection>& steps, size_t* begin, size_t* end) {
+  while (*begin < *end && !steps[*begin].present) ++*begin;
+  while (*end > *begin && !steps[*end - 1].present) --*end;
 }
 
 }  // namespace
@@ -46,42 +45,49 @@ void TrackSet::append(TrackSet other) {
 
 TrackSet normalise_tracks(TrackSet raw, double max_gap_s) {
   TrackSet out;
+  auto by_time = [](const Detection& a, const Detection& b) { return a.t < b.t; };
   for (Track& track : raw.tracks) {
-    std::stable_sort(track.steps.begin(), track.steps.end(),
-                     [](const Detection& a, const Detection& b) { return a.t < b.t; });
-    for (size_t i = 1; i < track.steps.size(); ++i) {
-      const Detection &a = track.steps[i - 1], &b = track.steps[i];
+    std::vector<Detection>& steps = track.steps;
+    if (!std::is_sorted(steps.begin(), steps.end(), by_time))
+      std::stable_sort(steps.begin(), steps.end(), by_time);
+    for (size_t i = 1; i < steps.size(); ++i) {
+      const Detection &a = steps[i - 1], &b = steps[i];
       if (a.t == b.t)
         throw InputError(track.file, b.line,
                          "track '" + track.name + "' has two rows at t = " +
                              std::to_string(b.t) + " s (the other is line " +
                              std::to_string(a.line) + "); each time may appear once per track");
     }
-    std::vector<Detection> steps = trimmed(std::move(track.steps));
     // Split where detections are further apart than max_gap_s; misses inside the gap go.
-    int part = 1;
-    std::vector<Detection> current;
+    // Parts are index ranges; a track without a gap is moved whole, not copied.
+    std::vector<std::pair<size_t, size_t>> parts;
+    size_t part_begin = 0;
     double last_seen = NAN;
-    auto flush = [&] {
-      current = trimmed(std::move(current));
-      if (!current.empty()) {
-        Track t;
-        t.file = track.file;
-        t.name = part == 1 ? track.name : track.name + "#" + std::to_string(part);
-        t.steps = std::move(current);
-        out.tracks.push_back(std::move(t));
-        ++part;
+    for (size_t i = 0; i < steps.size(); ++i) {
+      if (!steps[i].present) continue;
+      if (!std::isnan(last_seen) && steps[i].t - last_seen > max_gap_s) {
+        parts.push_back({part_begin, i});
+        part_begin = i;
       }
-      current.clear();
-    };
-    for (const Detection& d : steps) {
-      if (d.present) {
-        if (!std::isnan(last_seen) && d.t - last_seen > max_gap_s) flush();
-        last_seen = d.t;
-      }
-      current.push_back(d);
+      last_seen = steps[i].t;
     }
-    flush();
+    parts.push_back({part_begin, steps.size()});
+    int number = 1;
+    for (auto [begin, end] : parts) {
+      trim(steps, &begin, &end);
+      if (begin == end) continue;
+      Track t;
+      t.file = track.file;
+      t.name = number == 1 ? track.name : track.name + "#" + std::to_string(number);
+      if (parts.size() == 1 && begin == 0 && end == steps.size()) {
+        t.steps = std::move(steps);
+      } else {
+        t.steps.assign(steps.begin() + static_cast<std::ptrdiff_t>(begin),
+                       steps.begin() + static_cast<std::ptrdiff_t>(end));
+      }
+      out.tracks.push_back(std::move(t));
+      ++number;
+    }
   }
   return out;
 }

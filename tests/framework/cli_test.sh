@@ -48,6 +48,13 @@ set +e; "$tether" inspect tick_sourc > "$work/out" 2>&1; rc=$?; set -e
 set +e; "$tether" run "$work/nope.yaml" > "$work/out" 2>&1; rc=$?; set -e
 [ $rc -eq 2 ] && grep -q "cannot open graph file" "$work/out" || fail "missing file"
 
+# A wrong command line is bad input too (exit 2, not CLI11's own codes); --help is 0.
+set +e; "$tether" run "$work/good.yaml" --no-such-option > "$work/out" 2>&1; rc=$?; set -e
+[ $rc -eq 2 ] && grep -q "no-such-option" "$work/out" || fail "unknown option exited $rc"
+set +e; "$tether" no-such-command > "$work/out" 2>&1; rc=$?; set -e
+[ $rc -eq 2 ] || fail "unknown subcommand exited $rc"
+"$tether" run --help > "$work/out" 2>&1 || fail "run --help"
+
 # An endless graph stops cleanly on SIGINT with exit code 130.
 cat > "$work/endless.yaml" <<'YAML'
 nodes:
