@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iostream>
 
 #include "cli_command.hpp"
@@ -93,8 +94,11 @@ void run(const KalmanArgs& a) {
     }
     std::cerr << elapsed() << "evaluating kalman_cv with the default and the "
               << (a.evaluate ? "given" : "fitted") << " model\n";
-    r.before = evaluate_kalman(data, r.before_model);
+    // The two passes are independent: the default model's runs beside the other.
+    auto before =
+        std::async(std::launch::async, [&] { return evaluate_kalman(data, r.before_model); });
     r.after = evaluate_kalman(data, r.model);
+    r.before = before.get();
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     cli::fail(2);

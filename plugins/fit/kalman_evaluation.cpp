@@ -11,6 +11,7 @@ namespace tether::fit {
 KalmanEvaluation evaluate_kalman(const TrackSet& data, const filters::KalmanCvModel& model) {
   KalmanEvaluation e;
   e.samples = data.detections();
+  e.innovations.reserve(static_cast<size_t>(e.samples));  // one allocation: no regrowth
   double sq = 0, nis_sum = 0;
   for (size_t ti = 0; ti < data.tracks.size(); ++ti) {
     filters::KalmanCv kf(model);
