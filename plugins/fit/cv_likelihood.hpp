@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <vector>
 
 #include "track_data.hpp"
 
@@ -115,28 +116,53 @@ struct CvAxisFilter {
   }
 };
 
+/// One axis of the detections, packed for the likelihood's inner loop (misses dropped: they
+/// only lengthen the next step). A track starts where `dt` is NaN.
+struct AxisSeries {
+  struct Step {
+    double dt, z;
+  };
+  std::vector<Step> steps;
+};
+
+inline AxisSeries axis_series(const TrackSet& data, int axis) {
+  AxisSeries s;
+  s.steps.reserve(static_cast<size_t>(data.detections()));
+  for (const Track& track : data.tracks) {
+    double last_t = NAN;
+    for (const Detection& d : track.steps) {
+      if (!d.present) continue;
+      s.steps.push_back({d.t - last_t, d.z(axis)});
+      last_t = d.t;
+    }
+  }
+  return s;
+}
+
+/// -log L of one axis under diagonal R, from its packed series.
+template <typename T>
+T axis_negative_log_likelihood(const AxisSeries& series, const T& q, const T& r) {
+  T nll(0.0);
+  CvAxisFilter<T> f;
+  int seen = 0;
+  double first = 0;
+  for (const AxisSeries::Step& s : series.steps) {
+    if (std::isnan(s.dt)) seen = 0;
+    if (seen == 0) first = s.z;
+    else if (seen == 1) f.start(first, s.z, s.dt, q, r);
+    else {
+      f.predict(s.dt, q);
+      nll += f.update(s.z, r);
+    }
+    ++seen;
+  }
+  return nll;
+}
+
 /// -log L of one axis (0: x, 1: y) of all tracks under diagonal R.
 template <typename T>
 T axis_negative_log_likelihood(const TrackSet& data, int axis, const T& q, const T& r) {
-  T nll(0.0);
-  for (const Track& track : data.tracks) {
-    CvAxisFilter<T> f;
-    int seen = 0;
-    double last_t = 0, first = 0;
-    for (const Detection& d : track.steps) {
-      if (!d.present) continue;
-      const double z = d.z(axis);
-      if (seen == 0) first = z;
-      else if (seen == 1) f.start(first, z, d.t - last_t, q, r);
-      else {
-        f.predict(d.t - last_t, q);
-        nll += f.update(z, r);
-      }
-      last_t = d.t;
-      ++seen;
-    }
-  }
-  return nll;
+  return axis_negative_log_likelihood(axis_series(data, axis), q, r);
 }
 
 /// -log L of one track and the number of terms (detections from the third on).

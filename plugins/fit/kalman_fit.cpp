@@ -57,13 +57,12 @@ struct FullNll {
 // Diagonal R: -log L splits exactly into an x and a y part (CvAxisFilter), so each axis is its
 // own problem over theta = [log q, log r]: scalar filters, two parameters, fewer iterations.
 struct AxisNll {
-  const TrackSet* data;
-  int axis;
+  const AxisSeries* series;
   double scale;
   template <typename T>
   bool operator()(const T* theta, T* cost) const {
     using std::exp;
-    *cost = axis_negative_log_likelihood(*data, axis, exp(theta[0]), exp(theta[1])) * T(scale);
+    *cost = axis_negative_log_likelihood(*series, exp(theta[0]), exp(theta[1])) * T(scale);
     return std::isfinite(value_of(*cost));
   }
 };
@@ -71,8 +70,8 @@ struct AxisNll {
 // The moments give R well but q poorly when the noise dominates second differences (q T^3 <<
 // r): search log q on the likelihood itself, R held, and start from the best. Coarse steps of
 // a factor 9 over 9^+-6, then the neighbours a factor 3 either side: 15 evaluations.
-double scan_log_q(const TrackSet& data, int axis, double log_q, double r) {
-  auto nll = [&](double t) { return axis_negative_log_likelihood(data, axis, std::exp(t), r); };
+double scan_log_q(const AxisSeries& series, double log_q, double r) {
+  auto nll = [&](double t) { return axis_negative_log_likelihood(series, std::exp(t), r); };
   double best_t = log_q, best = INFINITY;
   for (int k = -6; k <= 6; ++k) {
     const double t = log_q + k * std::log(9.0), v = nll(t);
@@ -181,13 +180,14 @@ KalmanFitResult solve_diagonal(const TrackSet& data, const KalmanFitOptions& o, 
   KalmanFitResult r;
   r.terms = terms;
   const filters::KalmanCvModel moments = moment_estimate(data);
+  const AxisSeries series[2] = {axis_series(data, 0), axis_series(data, 1)};
   double theta[2][2];
   double start_nll[2];
   for (int a = 0; a < 2; ++a) {
     const double rr = moments.R(a, a);
-    theta[a][0] = scan_log_q(data, a, std::log(moments.q(a)), rr);
+    theta[a][0] = scan_log_q(series[a], std::log(moments.q(a)), rr);
     theta[a][1] = std::log(rr);
-    AxisNll{&data, a, 1.0 / terms}(theta[a], &start_nll[a]);
+    AxisNll{&series[a], 1.0 / terms}(theta[a], &start_nll[a]);
   }
   r.initial_guess.q << std::exp(theta[0][0]), std::exp(theta[1][0]);
   r.initial_guess.R = Eigen::Vector2d(std::exp(theta[0][1]), std::exp(theta[1][1])).asDiagonal();
@@ -198,7 +198,7 @@ KalmanFitResult solve_diagonal(const TrackSet& data, const KalmanFitOptions& o, 
   for (int a = 0; a < 2; ++a) {
     // While x is fitted, y still sits at its start; then x at its optimum.
     const double other = a == 0 ? start_nll[1] : m[0].nll;
-    m[a] = minimise<2>(AxisNll{&data, a, 1.0 / terms}, terms, theta[a], o, r.iterations, other);
+    m[a] = minimise<2>(AxisNll{&series[a], 1.0 / terms}, terms, theta[a], o, r.iterations, other);
     r.iterations += m[a].iterations;
     r.converged = r.converged && m[a].converged;
     r.solver_report += std::string(a == 0 ? "x: " : "; y: ") + m[a].report;
