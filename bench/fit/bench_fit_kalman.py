@@ -8,7 +8,8 @@ UnobservedComponents cannot take variable steps). statsmodels' time: reading the
 setup and fit() (after the Python imports). tether's: reading plus fit (from the command's
 "timing:" line), the command's in-process "seconds" (adds plugin loading and the evaluation of
 the default and fitted filters), and the wall clock of the whole process (adds process start,
-dynamic linking of the CLI, plots). All three ratios are printed.
+dynamic linking of the CLI, plots), beside the wall clock of a whole statsmodels process
+(interpreter start, imports, read, fit). All three ratios are printed; the goal is the first.
 
   bench/fit/bench_fit_kalman.py [--tether build/bin/tether] [--samples 10000] [--runs 5]
 """
@@ -80,6 +81,14 @@ def fit_statsmodels(path, start):
     return seconds, est, res.mle_retvals.get("converged", None)
 
 
+def fit_statsmodels_process(path, start):
+    """Wall clock of a fresh Python process that imports statsmodels and fits `path`."""
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, os.path.abspath(__file__), "--statsmodels-only", path,
+                    "--start", ",".join(str(v) for v in start)], check=True, capture_output=True)
+    return time.perf_counter() - t0
+
+
 def fit_tether(exe, path, out):
     t0 = time.perf_counter()
     p = subprocess.run([exe, "fit", "kalman", path, "--out", out], capture_output=True, text=True)
@@ -100,9 +109,16 @@ def main():
     ap.add_argument("--runs", type=int, default=5, help="data sets (seeds), one fit each per tool")
     ap.add_argument("--q", default="2000,1000")
     ap.add_argument("--r", default="9,4")
+    ap.add_argument("--statsmodels-only", metavar="CSV", help=argparse.SUPPRESS)
+    ap.add_argument("--start", help=argparse.SUPPRESS)
     a = ap.parse_args()
+    if a.statsmodels_only:  # the child of fit_statsmodels_process
+        start = np.array([float(v) for v in a.start.split(",")])
+        seconds, est, _ = fit_statsmodels(a.statsmodels_only, start)
+        print(json.dumps({"seconds": seconds, "estimate": est.tolist()}))
+        return
     truth = np.array([float(v) for v in (a.q + "," + a.r).split(",")])
-    tt, ts, tf, tj, diffs = [], [], [], [], []
+    tt, ts, tf, tj, tw, diffs = [], [], [], [], [], []
     with tempfile.TemporaryDirectory() as d:
         for seed in range(1, a.runs + 1):
             csv = os.path.join(d, f"sim{seed}.csv")
@@ -113,19 +129,21 @@ def main():
             ours = np.array(j["q"] + j["r"])
             # statsmodels starts at the truth: the most favourable start it can get.
             s_sec, theirs, conv = fit_statsmodels(csv, truth)
+            tw.append(fit_statsmodels_process(csv, truth))
             tt.append(t_sec)
             tf.append(t_fit)
             tj.append(j["seconds"])
             ts.append(s_sec)
             diffs.append(np.max(np.abs(ours - theirs) / theirs))
             print(f"seed {seed}: tether read+fit {t_fit:.4f} s, command {j['seconds']:.4f} s, wall {t_sec:.3f} s q={ours[:2].round(2)} r={ours[2:].round(4)} | "
-                  f"statsmodels {s_sec:.3f} s q={theirs[:2].round(2)} r={theirs[2:].round(4)} "
+                  f"statsmodels {s_sec:.3f} s (process {tw[-1]:.3f} s) q={theirs[:2].round(2)} r={theirs[2:].round(4)} "
                   f"(converged {conv}) | max rel. difference {diffs[-1]:.2e}", flush=True)
-    mt, ms, mf, mj = (statistics.median(v) for v in (tt, ts, tf, tj))
+    mt, ms, mf, mj, mw = (statistics.median(v) for v in (tt, ts, tf, tj, tw))
     print(f"samples {a.samples}, runs {a.runs}, median seconds: statsmodels read+fit {ms:.3f}; "
-          f"tether read+fit {mf:.4f} (ratio {ms / mf:.1f}x), whole command in process "
-          f"{mj:.4f} ({ms / mj:.1f}x), wall clock with process start {mt:.3f} ({ms / mt:.1f}x); "
-          f"goal >= 50x; estimates agree to {max(diffs):.1e} relative")
+          f"tether read+fit {mf:.4f} (ratio {ms / mf:.1f}x, goal >= 50x), whole command in "
+          f"process {mj:.4f} ({ms / mj:.1f}x); wall clock of whole processes: statsmodels "
+          f"{mw:.3f}, tether {mt:.3f} ({mw / mt:.1f}x); estimates agree to {max(diffs):.1e} "
+          f"relative")
 
 
 if __name__ == "__main__":
