@@ -16,8 +16,8 @@ target_link_libraries(tether_fit_kalman PUBLIC tether_fit_data tether_kalman_mod
 
 # Plant identification and gain tuning for the controllers of plugins/control.
 add_library(tether_fit_gains STATIC
-  response_log.cpp plant_model.cpp plant_simulator.cpp plant_identification.cpp closed_loop.cpp
-  gain_tuning.cpp)
+  response_log.cpp response_mcap.cpp plant_model.cpp plant_simulator.cpp plant_identification.cpp
+  closed_loop.cpp gain_tuning.cpp)
 target_link_libraries(tether_fit_gains PUBLIC tether_fit_data tether_control_laws Ceres::ceres)
 
 # Reports with plots.

@@ -21,7 +21,7 @@ namespace {
 
 struct GainsArgs {
   std::vector<std::string> logs;
-  std::string out, channel, plots;
+  std::string out, channel, plots, command, response;
   double max_delay = 1.0, max_overshoot = 0.1, max_saturated = 0.3, ref_distance = 1.5;
 };
 
@@ -83,9 +83,19 @@ void run(const GainsArgs& a) {
                                                     .string();
   nlohmann::ordered_json channels = nlohmann::ordered_json::array();
   std::string text;
+  std::vector<std::string> notes;  // truncated logs, skipped axes
+  auto print_notes = [&] {
+    for (const std::string& n : notes) std::cerr << "note: " << n << "\n";
+    notes.clear();
+  };
   try {
     load_plugin_module("tether_control");
-    const std::vector<ResponseLog> logs = read_response_logs(a.logs, a.channel);
+    ResponseLogOptions options;
+    options.channel = a.channel;
+    options.command = a.command;
+    options.response = a.response;
+    const std::vector<ResponseLog> logs = read_response_logs(a.logs, options, &notes);
+    print_notes();
     control::GainsFile file;
     // Every section is written, so each controller can read the file; unlogged ones keep
     // their defaults.
@@ -96,8 +106,10 @@ void run(const GainsArgs& a) {
     }
     for (const ResponseLog& log : logs) {
       const std::string name = channel_name(log.channel);
-      std::cerr << elapsed() << name << ": identifying a " << plant_kind_name(plant_kind_for(log.channel))
-                << " plant from " << log.t.size() << " samples of " << log.file << "\n";
+      std::cerr << elapsed() << name << ": identifying a "
+                << plant_kind_name(plant_kind_for(log.channel)) << " plant from " << log.t.size()
+                << " samples of " << log.file
+                << (log.source.empty() ? "" : " (" + log.source + ")") << "\n";
       const PlantFit pf = identify_plant(log, plant_kind_for(log.channel), a.max_delay);
       ControllerDefaults d = controller_defaults(log.channel);
       d.loop.period_s = median_period(log);
@@ -148,9 +160,11 @@ void run(const GainsArgs& a) {
     file.save_yaml(a.out);
     text += "wrote " + a.out + "\n";
   } catch (const InputError& e) {
+    print_notes();
     std::cerr << "error: " << e.what() << "\n";
     cli::fail(2);
   } catch (const std::exception& e) {
+    print_notes();
     std::cerr << "error: " << e.what() << "\n";
     cli::fail(2);
   }
@@ -168,10 +182,21 @@ void add_fit_gains(CLI::App& fit) {
   auto* c = fit.add_subcommand("gains", "identify actuator plants from command/response logs "
                                         "and tune the controllers' gains on them");
   c->add_option("LOG", a->logs, "CSV 'channel,t,command,response' (channel: pan, tilt, "
-                                "rotation, speed; or 't,command,response' with --channel)")
+                                "rotation, speed; or 't,command,response' with --channel), or "
+                                "MCAP logs (rotation and speed from the VelocityCommand and "
+                                "OdometryPose channels, or the streams of --command/--response)")
       ->required()->check(CLI::ExistingFile);
   c->add_option("--out", a->out, "gains YAML to write (the controllers' gains_file)")->required();
-  c->add_option("--channel", a->channel, "channel of logs without a 'channel' column");
+  c->add_option("--channel", a->channel,
+                "channel of CSV logs without a 'channel' column, of --command/--response, or "
+                "the only one taken from MCAP logs (pan, tilt, rotation, speed)");
+  c->add_option("--command", a->command,
+                "MCAP: the command stream, TOPIC[:FIELD] (FIELD: dotted path into the JSON "
+                "message, e.g. head.command:pan_rate; default from the channel and the topic's "
+                "type); with --response and --channel");
+  c->add_option("--response", a->response,
+                "MCAP: the measured response, TOPIC[:FIELD] (e.g. "
+                "odom.pose:angular_velocity.z); with --command and --channel");
   c->add_option("--plots", a->plots, "prefix of the PNG plots (default: --out without extension)");
   c->add_option("--max-delay", a->max_delay, "largest dead time searched, s")->capture_default_str();
   c->add_option("--max-overshoot", a->max_overshoot, "overshoot allowed, share of the step")

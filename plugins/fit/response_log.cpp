@@ -1,6 +1,7 @@
 #include "response_log.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -27,56 +28,81 @@ Channel channel_from_name(const std::string& name) {
   throw std::invalid_argument("unknown channel '" + name + "': use pan, tilt, rotation or speed");
 }
 
+namespace {
+
+void read_response_csv(const std::string& path, const std::string& default_channel,
+                       std::vector<ResponseLog>* out) {
+  const CsvTable table = CsvTable::read(path);
+  table.require({"t", "command", "response"});
+  const int cc = table.column("channel"), ct = table.column("t"), cu = table.column("command"),
+            cy = table.column("response");
+  if (cc < 0 && default_channel.empty())
+    throw InputError(path, 1, "no 'channel' column: add one (pan, tilt, rotation, speed) or "
+                              "give --channel");
+  struct Row { double t, u, y; int line; };
+  std::map<Channel, std::vector<Row>> rows;
+  for (size_t r = 0; r < table.rows(); ++r) {
+    Channel ch;
+    try {
+      ch = channel_from_name(cc >= 0 ? table.cell(r, cc) : default_channel);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(path, cc >= 0 ? table.line(r) : 0, e.what());
+    }
+    rows[ch].push_back({table.number(r, ct), table.number(r, cu), table.number(r, cy),
+                        table.line(r)});
+  }
+  if (rows.empty()) throw InputError(path, 0, "no data rows after the header");
+  for (auto& [ch, v] : rows) {
+    std::stable_sort(v.begin(), v.end(), [](const Row& a, const Row& b) { return a.t < b.t; });
+    for (size_t i = 1; i < v.size(); ++i)
+      if (v[i].t == v[i - 1].t)
+        throw InputError(path, v[i].line, "two rows of channel '" + std::string(channel_name(ch)) +
+                                              "' at t = " + std::to_string(v[i].t) +
+                                              " (the other is line " +
+                                              std::to_string(v[i - 1].line) + ")");
+    if (v.size() < kMinResponseSamples)
+      throw InputError(path, v.back().line,
+                       "channel '" + std::string(channel_name(ch)) + "' has only " +
+                           std::to_string(v.size()) +
+                           " rows; identifying a plant needs at least " +
+                           std::to_string(kMinResponseSamples) + " (a few seconds of "
+                           "commands that change)");
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end(),
+                                              [](const Row& a, const Row& b) { return a.u < b.u; });
+    if (lo->u == hi->u)
+      throw InputError(path, v.front().line,
+                       "channel '" + std::string(channel_name(ch)) +
+                           "': the command never changes, so the response says nothing about "
+                           "the plant; log a run with steps or turns");
+    ResponseLog log;
+    log.channel = ch;
+    log.file = path;
+    for (const Row& r : v) log.t.push_back(r.t), log.u.push_back(r.u), log.y.push_back(r.y);
+    out->push_back(std::move(log));
+  }
+}
+
+}  // namespace
+
+bool is_mcap_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[8] = {};
+  in.read(head, sizeof head);
+  static const char magic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+  return in.gcount() == 8 && std::memcmp(head, magic, 8) == 0;
+}
+
 std::vector<ResponseLog> read_response_logs(const std::vector<std::string>& paths,
-                                            const std::string& default_channel) {
+                                            const ResponseLogOptions& options,
+                                            std::vector<std::string>* notes) {
+  check_response_options(options);
   std::vector<ResponseLog> out;
   for (const std::string& path : paths) {
-    const CsvTable table = CsvTable::read(path);
-    table.require({"t", "command", "response"});
-    const int cc = table.column("channel"), ct = table.column("t"), cu = table.column("command"),
-              cy = table.column("response");
-    if (cc < 0 && default_channel.empty())
-      throw InputError(path, 1, "no 'channel' column: add one (pan, tilt, rotation, speed) or "
-                                "give --channel");
-    struct Row { double t, u, y; int line; };
-    std::map<Channel, std::vector<Row>> rows;
-    for (size_t r = 0; r < table.rows(); ++r) {
-      Channel ch;
-      try {
-        ch = channel_from_name(cc >= 0 ? table.cell(r, cc) : default_channel);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(path, cc >= 0 ? table.line(r) : 0, e.what());
-      }
-      rows[ch].push_back({table.number(r, ct), table.number(r, cu), table.number(r, cy),
-                          table.line(r)});
-    }
-    if (rows.empty()) throw InputError(path, 0, "no data rows after the header");
-    for (auto& [ch, v] : rows) {
-      std::stable_sort(v.begin(), v.end(), [](const Row& a, const Row& b) { return a.t < b.t; });
-      for (size_t i = 1; i < v.size(); ++i)
-        if (v[i].t == v[i - 1].t)
-          throw InputError(path, v[i].line, "two rows of channel '" + std::string(channel_name(ch)) +
-                                                "' at t = " + std::to_string(v[i].t) +
-                                                " (the other is line " +
-                                                std::to_string(v[i - 1].line) + ")");
-      if (v.size() < 10)
-        throw InputError(path, v.back().line,
-                         "channel '" + std::string(channel_name(ch)) + "' has only " +
-                             std::to_string(v.size()) +
-                             " rows; identifying a plant needs at least 10 (a few seconds of "
-                             "commands that change)");
-      const auto [lo, hi] = std::minmax_element(v.begin(), v.end(),
-                                                [](const Row& a, const Row& b) { return a.u < b.u; });
-      if (lo->u == hi->u)
-        throw InputError(path, v.front().line,
-                         "channel '" + std::string(channel_name(ch)) +
-                             "': the command never changes, so the response says nothing about "
-                             "the plant; log a run with steps or turns");
-      ResponseLog log;
-      log.channel = ch;
-      log.file = path;
-      for (const Row& r : v) log.t.push_back(r.t), log.u.push_back(r.u), log.y.push_back(r.y);
-      out.push_back(std::move(log));
+    if (is_mcap_file(path)) {
+      for (ResponseLog& log : read_response_mcap(path, options, notes))
+        out.push_back(std::move(log));
+    } else {
+      read_response_csv(path, options.channel, &out);
     }
   }
   return out;

@@ -1,8 +1,10 @@
 // Logs of commands and measured responses, one channel each, for `tether fit gains`:
 // CSV `t,command,response` (seconds, the command sent, the response measured), with an
-// optional `channel` column so one file can hold several channels.
+// optional `channel` column so one file can hold several channels; or tether's MCAP logs, where
+// a command stream and a response stream are aligned as the plant saw them.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,14 +21,48 @@ Channel channel_from_name(const std::string& name);
 struct ResponseLog {
   Channel channel = Channel::Pan;
   std::string file;
+  std::string source;  ///< MCAP: "COMMAND_TOPIC:FIELD -> RESPONSE_TOPIC:FIELD"; CSV: empty
   std::vector<double> t, u, y;  ///< time (s, increasing), command, response
 };
 
-/// Reads CSV logs; a file without a `channel` column takes `default_channel` (empty: error).
-/// Rows of one channel are sorted by time; equal times, non-numeric cells, fewer than 10 rows
-/// per channel or a constant command throw InputError naming the file and line.
+/// Fewest samples a channel needs: a plant is identified from a few seconds of changing commands.
+constexpr size_t kMinResponseSamples = 10;
+
+struct ResponseLogOptions {
+  /// CSV: the channel of files without a `channel` column. MCAP: the channel of --command and
+  /// --response, or, without them, the only base channel taken from the auto-detection.
+  std::string channel;
+  /// MCAP streams as `TOPIC[:FIELD]` (FIELD: a dotted path into the message's JSON; omitted,
+  /// it follows from the channel and the topic's tether type). Both or neither; with channel.
+  std::string command, response;
+};
+
+/// Reads CSV and MCAP logs, each file by its content (the MCAP magic).
+///
+/// CSV: a file without a `channel` column takes `options.channel` (empty: error). Rows of one
+/// channel are sorted by time; equal times, non-numeric cells, fewer than 10 rows per channel or
+/// a constant command throw InputError naming the file and line.
+///
+/// MCAP: the command stream sampled at the response's stamps with the latest command at or
+/// before each stamp held (responses before the first command are dropped); t in seconds from
+/// the first sample, computed in integer nanoseconds. Without --command/--response the log's
+/// only VelocityCommand and OdometryPose channels give rotation and speed; an auto-detected
+/// axis whose command never changes is skipped with a line in `notes`. A truncated log gives
+/// its readable part and a line in `notes`. Bad selections or messages throw InputError naming
+/// the file, topic, field and message number, listing what the log has.
 std::vector<ResponseLog> read_response_logs(const std::vector<std::string>& paths,
-                                            const std::string& default_channel);
+                                            const ResponseLogOptions& options,
+                                            std::vector<std::string>* notes = nullptr);
+
+/// Throws std::invalid_argument when --command and --response do not come together with
+/// --channel.
+void check_response_options(const ResponseLogOptions& options);
+/// True when the file starts with the MCAP magic.
+bool is_mcap_file(const std::string& path);
+/// The channels of one MCAP log (see read_response_logs).
+std::vector<ResponseLog> read_response_mcap(const std::string& path,
+                                            const ResponseLogOptions& options,
+                                            std::vector<std::string>* notes = nullptr);
 
 /// Writes one channel as `channel,t,command,response`.
 void write_response_log(const ResponseLog& log, const std::string& path);

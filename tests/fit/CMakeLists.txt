@@ -10,3 +10,7 @@ add_dependencies(fit_cli_test tether_cli tether_kalman_cv tether_control)
 tether_add_test(fit_gains_test SOURCES gains_fit_test.cpp LIBRARIES tether_fit_gains tether_fit_kalman)
 add_dependencies(fit_gains_test tether_control)
 tether_add_test(fit_track_log_test SOURCES track_log_test.cpp LIBRARIES tether_fit_kalman tether_mcap)
+# MCAP logs written with the recorder's writer and codecs, fitted through build/bin/tether.
+tether_add_test(fit_gains_log_test SOURCES gains_log_test.cpp LIBRARIES tether_fit_gains
+  tether_mcap tether_control_laws nlohmann_json::nlohmann_json)
+add_dependencies(fit_gains_log_test tether_cli tether_control)
