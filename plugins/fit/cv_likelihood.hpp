@@ -86,7 +86,7 @@ struct CvBlockFilter {
 /// block diagonal, and -log L splits exactly into an x and a y part. Scalar [p, v] filter.
 template <typename T>
 struct CvAxisFilter {
-  T p, v, Ppp, Ppv, Pvv;
+  T p = T(0.0), v = T(0.0), Ppp = T(0.0), Ppv = T(0.0), Pvv = T(0.0);
 
   void start(double z1, double z2, double dt, const T& q, const T& r) {
     p = T(z2);

@@ -8,6 +8,8 @@
 #include <tether/runtime.hpp>
 #include <tether/types.hpp>
 
+#include "graph_run.hpp"
+
 using namespace tether;
 
 namespace {
@@ -60,21 +62,8 @@ TETHER_PLUGIN(GreyImages, "test_grey_images")
 namespace {
 
 RunResult run(GraphDesc& g) {
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
-  Diagnostics d;
-  auto graph = build_graph(g, reg, d);
-  if (!graph) {
-    RunResult r;
-    r.ok = false;
-    r.error = d.format();
-    return r;
-  }
   rec() = {};
-  Runtime rt(*graph);
-  RunOptions o;
-  o.deterministic = true;
-  return rt.run(o);
+  return tether_test::run_deterministic(g);
 }
 
 void add_tracker(GraphDesc& g, const std::string& source) {

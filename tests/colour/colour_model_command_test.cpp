@@ -8,8 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "gaussian_colour_model.hpp"
-#include "synthetic_scene.hpp"
 #include "scratch.hpp"
+#include "synthetic_scene.hpp"
 
 namespace fs = std::filesystem;
 using namespace tether::colour;

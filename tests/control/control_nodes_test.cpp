@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "../filters/scripted_nodes.hpp"
+#include "graph_run.hpp"
 #include "scratch.hpp"
 
 using namespace tether;
@@ -24,8 +25,6 @@ const double kDeg = M_PI / 180;
 /// script -> NODE(plugin, params) -> recorder(rec_plugin); returns the run result.
 RunResult run_chain(const std::string& plugin, const std::string& in_port,
                     const std::map<std::string, std::string>& params, const std::string& rec) {
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
   GraphDesc g;
   g.add_node("src", "test_target_script");
   auto& n = g.add_node("ctl", plugin);
@@ -33,20 +32,9 @@ RunResult run_chain(const std::string& plugin, const std::string& in_port,
   g.add_node("out", rec);
   g.add_edge("src.target", "ctl." + in_port);
   g.add_edge("ctl.command", "out.in");
-  Diagnostics d;
-  auto graph = build_graph(g, reg, d);
-  if (!graph) {
-    RunResult r;
-    r.ok = false;
-    r.error = d.format();
-    return r;
-  }
   records<PanTiltCommand>().clear();
   records<VelocityCommand>().clear();
-  Runtime rt(*graph);
-  RunOptions o;
-  o.deterministic = true;
-  return rt.run(o);
+  return tether_test::run_deterministic(g);
 }
 
 std::vector<PanTiltCommand> pan_tilt() {
@@ -202,8 +190,6 @@ TEST(FaceAreaSpeed, TakesTheFirstAreaAsReferenceAndLimitsSpeed) {
 
 TEST(BaseRotation, TurnsToCancelThePanWithIntegralAction) {
   // base_rotation takes PanTiltCommand; build script -> pan_tilt_pd -> base_rotation.
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
   steady_script(500, 96, 100);
   GraphDesc g;
   g.add_node("src", "test_target_script");
@@ -217,14 +203,9 @@ TEST(BaseRotation, TurnsToCancelThePanWithIntegralAction) {
   g.add_edge("src.target", "head.target");
   g.add_edge("head.command", "rot.pan");
   g.add_edge("rot.command", "out.in");
-  Diagnostics d;
-  auto graph = build_graph(g, reg, d);
-  ASSERT_TRUE(graph) << d.format();
   records<VelocityCommand>().clear();
-  Runtime rt(*graph);
-  RunOptions o;
-  o.deterministic = true;
-  ASSERT_TRUE(rt.run(o).ok);
+  const RunResult r = tether_test::run_deterministic(g);
+  ASSERT_TRUE(r.ok) << r.error;
   const auto v = velocity();
   // Pan pinned at +0.3 rad (left): turn left, Kp*0.3 + Ki*0.3*t, until the 0.6 rad/s limit.
   EXPECT_NEAR(v[0].angular, 0.3 + 0.5 * 0.3 * (1.0 / 30), 1e-9);
@@ -234,8 +215,6 @@ TEST(BaseRotation, TurnsToCancelThePanWithIntegralAction) {
 }
 
 TEST(VelocityMux, CombinesLatestLinearAndAngular) {
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
   steady_script(500, 96, 20, 100);
   GraphDesc g;
   g.add_node("src", "test_target_script");
@@ -250,14 +229,9 @@ TEST(VelocityMux, CombinesLatestLinearAndAngular) {
   g.add_edge("speed.command", "mux.linear");
   g.add_edge("rot.command", "mux.angular");
   g.add_edge("mux.command", "out.in");
-  Diagnostics d;
-  auto graph = build_graph(g, reg, d);
-  ASSERT_TRUE(graph) << d.format();
   records<VelocityCommand>().clear();
-  Runtime rt(*graph);
-  RunOptions o;
-  o.deterministic = true;
-  ASSERT_TRUE(rt.run(o).ok);
+  const RunResult r = tether_test::run_deterministic(g);
+  ASSERT_TRUE(r.ok) << r.error;
   const auto v = velocity();
   ASSERT_EQ(v.size(), 40u);  // one per arrival on either input
   EXPECT_GT(v.back().linear, 0);   // far face: forward
@@ -266,21 +240,13 @@ TEST(VelocityMux, CombinesLatestLinearAndAngular) {
 
 TEST(CommandLog, WritesCsvAndRejectsUnwritablePaths) {
   auto run_log = [](const std::string& path) {
-    auto& reg = PluginRegistry::global();
-    reg.load_default();
     GraphDesc g;
     g.add_node("src", "test_target_script");
     g.add_node("ctl", "pan_tilt_pd");
     g.add_node("log", "command_log").params["path"] = YAML::Node(path);
     g.add_edge("src.target", "ctl.target");
     g.add_edge("ctl.command", "log.command");
-    Diagnostics d;
-    auto graph = build_graph(g, reg, d);
-    EXPECT_TRUE(graph) << d.format();
-    Runtime rt(*graph);
-    RunOptions o;
-    o.deterministic = true;
-    return rt.run(o);
+    return tether_test::run_deterministic(g);
   };
   const auto p = std::filesystem::path(tether_test::scratch_path("command_log.csv"));
   steady_script(400, 96, 4);

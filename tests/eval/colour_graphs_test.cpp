@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/videoio.hpp>
+
+#include "graph_run.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -19,22 +21,7 @@ const std::string kData = TETHER_SHARED_DATA;
 const std::string kGraphs = std::string(TETHER_SOURCE_DIR) + "/graphs/";
 
 RunResult run_graph(const std::string& file, const std::vector<std::string>& sets) {
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
-  Diagnostics d;
-  GraphDesc g = load_graph_file(kGraphs + file, d);
-  for (const auto& s : sets) apply_override(g, s, d);
-  auto graph = d.ok() ? build_graph(g, reg, d) : nullptr;
-  RunResult r;
-  if (!graph) {
-    r.ok = false;
-    r.error = d.format();
-    return r;
-  }
-  Runtime rt(*graph);
-  RunOptions o;
-  o.deterministic = true;
-  return rt.run(o);
+  return tether_test::run_graph_file(kGraphs + file, sets);
 }
 
 struct CsvRow {
@@ -70,23 +57,17 @@ int video_frames(const fs::path& p) {
 TEST(ColourGraphs, TrackVideoGraphRunsOnCrossingAndSmoothsTheDetections) {
   // The graph file, plus a CSV of the raw detections beside the filtered ones.
   const fs::path out = tether_test::scratch_dir() / "colour_graph_crossing";
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
   Diagnostics d;
   GraphDesc g = load_graph_file(kGraphs + "colour_track_video.yaml", d);
-  for (const std::string s : {"src.path=" + kData + "/otb/Crossing/img/%04d.jpg",
+  for (const std::string& s : {"src.path=" + kData + "/otb/Crossing/img/%04d.jpg",
                               std::string("det.init_box=[205, 151, 17, 50]"),
                               "overlay.path=" + (out / "overlay.avi").string(),
                               "csv.path=" + (out / "targets.csv").string()})
     apply_override(g, s, d);
   g.add_node("raw", "target_csv_writer").params["path"] = YAML::Node((out / "raw.csv").string());
   g.add_edge("det.target", "raw.target");
-  auto graph = build_graph(g, reg, d);
-  ASSERT_TRUE(graph) << d.format();
-  Runtime rt(*graph);
-  RunOptions o;
-  o.deterministic = true;
-  auto r = rt.run(o);
+  ASSERT_TRUE(d.ok()) << d.format();
+  auto r = tether_test::run_deterministic(g);
   ASSERT_TRUE(r.ok) << r.error;
 
   const auto kf = read_targets(out / "targets.csv"), det = read_targets(out / "raw.csv");
@@ -106,7 +87,9 @@ TEST(ColourGraphs, TrackVideoGraphRunsOnCrossingAndSmoothsTheDetections) {
   EXPECT_LT(kf_steps, raw_steps);
   // Every detected frame gives a filtered target; misses are bridged for a few frames only.
   for (size_t i = 0; i < det.size(); ++i)
-    if (det[i].present) EXPECT_TRUE(kf[i].present) << "frame " << i + 1;
+    if (det[i].present) {
+      EXPECT_TRUE(kf[i].present) << "frame " << i + 1;
+    }
 }
 
 TEST(ColourGraphs, TrackVideoGraphRunsOnTheSampleVideo) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;

@@ -7,8 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "scripted_nodes.hpp"
+#include "graph_run.hpp"
 #include "scratch.hpp"
+#include "scripted_nodes.hpp"
 
 using namespace tether;
 using ttest::missed;
@@ -28,8 +29,6 @@ struct Outputs {
 };
 
 Outputs run_filter(const std::map<std::string, std::string>& params) {
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
   GraphDesc g;
   g.add_node("src", "test_target_script");
   auto& kf = g.add_node("kf", "kalman_cv");
@@ -41,18 +40,11 @@ Outputs run_filter(const std::map<std::string, std::string>& params) {
   g.add_edge("kf.target", "targets.in");
   g.add_edge("kf.estimate", "estimates.in");
   g.add_edge("kf.window", "windows.in");
-  Diagnostics d;
-  auto graph = build_graph(g, reg, d);
-  EXPECT_TRUE(graph) << d.format();
   Outputs o;
-  if (!graph) return o;
   records<Target>().clear();
   records<StateEstimate>().clear();
   records<Window>().clear();
-  Runtime rt(*graph);
-  RunOptions opt;
-  opt.deterministic = true;
-  o.result = rt.run(opt);
+  o.result = tether_test::run_deterministic(g);
   o.targets = records<Target>()["targets"];
   o.estimates = records<StateEstimate>()["estimates"];
   o.windows = records<Window>()["windows"];

@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "kalman_fit.hpp"
 #include "cv_simulator.hpp"
+#include "kalman_fit.hpp"
 #include "mcap_writer.hpp"
 #include "message_codec.hpp"
 #include "schemas.hpp"
-#include "track_readers.hpp"
 #include "scratch.hpp"
+#include "track_readers.hpp"
 
 using namespace tether::fit;
 namespace rec = tether::record;

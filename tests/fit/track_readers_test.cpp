@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "track_readers.hpp"
 #include "scratch.hpp"
+#include "track_readers.hpp"
 
 using namespace tether::fit;
 

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/videoio.hpp>
+
+#include "graph_run.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -18,8 +20,6 @@ const std::string kCrossing = std::string(TETHER_SHARED_DATA) + "/otb/Crossing";
 /// otb_source (its truth as the target) -> overlay + CSV, first `frames` frames.
 RunResult record(const std::string& video, const std::string& csv, int frames,
                  std::string* diags = nullptr) {
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
   GraphDesc g;
   auto& src = g.add_node("src", "otb_source");
   src.params["path"] = YAML::Node(kCrossing);
@@ -29,19 +29,9 @@ RunResult record(const std::string& video, const std::string& csv, int frames,
   g.add_edge("src.image", "overlay.image");
   g.add_edge("src.truth", "overlay.target");
   g.add_edge("src.truth", "csv.target");
-  Diagnostics d;
-  auto graph = build_graph(g, reg, d);
-  if (!graph) {
-    if (diags) *diags = d.format();
-    RunResult r;
-    r.ok = false;
-    r.error = d.format();
-    return r;
-  }
-  Runtime rt(*graph);
-  RunOptions o;
-  o.deterministic = true;
-  return rt.run(o);
+  RunResult r = tether_test::run_deterministic(g);
+  if (!r.ok && diags) *diags = r.error;
+  return r;
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <tether/plugin.hpp>
 #include <tether/runtime.hpp>
 #include <tether/types.hpp>
+
+#include "graph_run.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -60,21 +62,8 @@ TETHER_PLUGIN(RecordTruth, "test_record_truth")
 namespace {
 
 RunResult run(GraphDesc& g) {
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
-  Diagnostics d;
-  auto graph = build_graph(g, reg, d);
-  if (!graph) {
-    RunResult r;
-    r.ok = false;
-    r.error = d.format();
-    return r;
-  }
   seen() = {};
-  Runtime rt(*graph);
-  RunOptions o;
-  o.deterministic = true;
-  return rt.run(o);
+  return tether_test::run_deterministic(g);
 }
 
 GraphDesc video_graph(const std::map<std::string, std::string>& params) {
