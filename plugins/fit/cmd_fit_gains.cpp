@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -107,12 +108,13 @@ void run(const GainsArgs& a) {
     for (const ResponseLog& log : logs) {
       const std::string name = channel_name(log.channel);
       std::cerr << elapsed() << name << ": identifying a "
-                << plant_kind_name(plant_kind_for(log.channel)) << " plant from " << log.t.size()
+                << plant_kind_name(plant_kind_for(log.channel)) << " plant from "
+                << std::count_if(log.y.begin(), log.y.end(), [](double y) { return !std::isnan(y); })
                 << " samples of " << log.file
                 << (log.source.empty() ? "" : " (" + log.source + ")") << "\n";
       const PlantFit pf = identify_plant(log, plant_kind_for(log.channel), a.max_delay);
       ControllerDefaults d = controller_defaults(log.channel);
-      d.loop.period_s = median_period(log);
+      d.loop.period_s = log.period_s > 0 ? log.period_s : median_period(log);
       d.loop.max_overshoot = a.max_overshoot;
       d.loop.max_saturated = a.max_saturated;
       d.loop.ref_distance_m = a.ref_distance;

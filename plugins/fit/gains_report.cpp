@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <vector>
+
 #include "plot.hpp"
 
 namespace tether::fit {
@@ -18,7 +21,10 @@ std::vector<std::string> save_gain_plots(const ResponseLog& log, const PlantFit&
   id.ylabel = log.channel == Channel::Pan || log.channel == Channel::Tilt ? "angle (rad)"
               : log.channel == Channel::Rotation                           ? "turn rate (rad/s)"
                                                                            : "speed (m/s)";
-  id.series = {{"measured", log.t, log.y, true}, {"model", log.t, fit.model, false},
+  std::vector<double> mt, my;  // the samples with a response
+  for (size_t i = 0; i < log.t.size(); ++i)
+    if (!std::isnan(log.y[i])) mt.push_back(log.t[i]), my.push_back(log.y[i]);
+  id.series = {{"measured", mt, my, true}, {"model", log.t, fit.model, false},
                {"command", log.t, log.u, false}};
 
   plot::Figure st;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "track_data.hpp"
 
@@ -19,7 +18,10 @@ struct ResponseResiduals {
   bool operator()(const T* p, const T* s, T* r) const {
     using std::exp;
     simulate_response<T>(kind, p[0], exp(p[1]), p[2], PlantState<T>{s[0], s[1]}, log->t, log->u, r);
-    for (size_t i = 0; i < log->y.size(); ++i) r[i] -= T(log->y[i]);
+    // A sample without a response (NaN: a command change between two responses) only
+    // shapes the simulated input.
+    for (size_t i = 0; i < log->y.size(); ++i)
+      r[i] = std::isnan(log->y[i]) ? T(0.0) : r[i] - T(log->y[i]);
     return true;
   }
 };
@@ -34,9 +36,18 @@ PlantKind plant_kind_for(Channel c) {
 PlantFit identify_plant(const ResponseLog& log, PlantKind kind, double max_delay_s) {
   const int n = static_cast<int>(log.t.size());
   const double span = log.t.back() - log.t.front();
-  double mean = std::accumulate(log.y.begin(), log.y.end(), 0.0) / n, var = 0;
-  for (double v : log.y) var += (v - mean) * (v - mean);
-  var /= n;
+  int measured = 0;  // samples with a response
+  double mean = 0, var = 0, y0 = NAN;
+  for (double v : log.y)
+    if (!std::isnan(v)) {
+      mean += v;
+      ++measured;
+      if (std::isnan(y0)) y0 = v;
+    }
+  mean /= std::max(1, measured);
+  for (double v : log.y)
+    if (!std::isnan(v)) var += (v - mean) * (v - mean);
+  var /= std::max(1, measured);
 
   PlantFit best;
   double best_cost = INFINITY;
@@ -45,7 +56,7 @@ PlantFit identify_plant(const ResponseLog& log, PlantKind kind, double max_delay
     if (delay0 > max_delay) continue;
     for (double tau0 : {0.05, 0.2, 0.8}) {
       double p[3] = {1.0, std::log(tau0), delay0};
-      double s[2] = {log.y[0], 0.0};
+      double s[2] = {y0, 0.0};
       ceres::Problem problem;
       // The problem owns the cost function (Ceres' API).
       auto* cost = new ceres::AutoDiffCostFunction<ResponseResiduals, ceres::DYNAMIC, 3, 2>(
@@ -76,7 +87,7 @@ PlantFit identify_plant(const ResponseLog& log, PlantKind kind, double max_delay
       if (cov.Compute(blocks, &problem)) {
         double c[9];
         cov.GetCovarianceBlock(p, p, c);
-        const double sigma2 = 2 * sum.final_cost / std::max(1, n - 5);
+        const double sigma2 = 2 * sum.final_cost / std::max(1, measured - 5);
         best.K_stderr = std::sqrt(sigma2 * c[0]);
         best.tau_stderr = best.plant.tau * std::sqrt(sigma2 * c[4]);  // delta method, log tau
         best.delay_stderr = std::sqrt(sigma2 * c[8]);
@@ -87,8 +98,8 @@ PlantFit identify_plant(const ResponseLog& log, PlantKind kind, double max_delay
     throw InputError(log.file, 0, std::string("channel '") + channel_name(log.channel) +
                                       "': no plant model fits the log");
   best.model = plant_response(best.plant, best.y0, best.w0, log.t, log.u);
-  best.rms_residual = std::sqrt(2 * best_cost / n);
-  best.r_squared = var > 0 ? 1 - 2 * best_cost / n / var : 0;
+  best.rms_residual = std::sqrt(2 * best_cost / std::max(1, measured));
+  best.r_squared = var > 0 ? 1 - 2 * best_cost / std::max(1, measured) / var : 0;
   return best;
 }
 

@@ -22,7 +22,10 @@ struct ResponseLog {
   Channel channel = Channel::Pan;
   std::string file;
   std::string source;  ///< MCAP: "COMMAND_TOPIC:FIELD -> RESPONSE_TOPIC:FIELD"; CSV: empty
-  std::vector<double> t, u, y;  ///< time (s, increasing), command, response
+  /// time (s, increasing), command (held until the next sample), response. MCAP logs add a
+  /// sample where the command changes between two responses, with y NaN (not measured then).
+  std::vector<double> t, u, y;
+  double period_s = 0;  ///< the controller's period; 0: the median step of t
 };
 
 /// Fewest samples a channel needs: a plant is identified from a few seconds of changing commands.
@@ -43,9 +46,11 @@ struct ResponseLogOptions {
 /// channel are sorted by time; equal times, non-numeric cells, fewer than 10 rows per channel or
 /// a constant command throw InputError naming the file and line.
 ///
-/// MCAP: the command stream sampled at the response's stamps with the latest command at or
-/// before each stamp held (responses before the first command are dropped); t in seconds from
-/// the first sample, computed in integer nanoseconds. Without --command/--response the log's
+/// MCAP: the response's stamps with the latest command at or before each stamp held, plus a
+/// sample (y NaN) at each change of command between two responses, so that the identified
+/// delay does not depend on the response's rate; responses before the first command are
+/// dropped; t in seconds from the first sample, computed in integer nanoseconds; period_s the
+/// median step of the commands. Without --command/--response the log's
 /// only VelocityCommand and OdometryPose channels give rotation and speed; an auto-detected
 /// axis whose command never changes is skipped with a line in `notes`. A truncated log gives
 /// its readable part and a line in `notes`. Bad selections or messages throw InputError naming

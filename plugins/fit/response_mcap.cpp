@@ -198,8 +198,11 @@ struct Reading {
   }
 };
 
-// Samples at the response's stamps with the latest command at or before each one, which is
-// what the plant was executing then; responses before the first command are dropped.
+// The plant executes the latest command it received. Samples at the response's stamps hold
+// that command; a change of command between two responses adds a sample at its own stamp with
+// no response (y NaN), so the model sees when it changed, not only the next response after
+// it (which would shorten the delay by half a response period). Responses before the first
+// command are dropped.
 ResponseLog align(const std::string& path, Channel ch, const Stream& cmd, const Stream& resp) {
   ResponseLog log;
   log.channel = ch;
@@ -211,20 +214,46 @@ ResponseLog align(const std::string& path, Channel ch, const Stream& cmd, const 
                                     std::to_string(i) + " and " + std::to_string(i + 1) +
                                     " have the same stamp (" + std::to_string(resp.stamp[i]) +
                                     " ns): a response needs one value per time");
-  size_t next = 0;  // first command not yet in effect
-  int64_t t0 = 0;
-  for (size_t i = 0; i < resp.stamp.size(); ++i) {
-    while (next < cmd.stamp.size() && cmd.stamp[next] <= resp.stamp[i]) ++next;
-    if (next == 0) continue;
-    if (log.t.empty()) t0 = resp.stamp[i];
-    // Differences of integer nanoseconds: epoch stamps in double seconds keep only ~0.2 us.
-    log.t.push_back(static_cast<double>(resp.stamp[i] - t0) * 1e-9);
-    log.u.push_back(cmd.value[next - 1]);
-    log.y.push_back(resp.value[i]);
+  std::vector<int64_t> steps;
+  for (size_t i = 1; i < cmd.stamp.size(); ++i) steps.push_back(cmd.stamp[i] - cmd.stamp[i - 1]);
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+    log.period_s = static_cast<double>(steps[steps.size() / 2]) * 1e-9;
   }
-  if (log.t.size() < kMinResponseSamples)
+  const size_t first = static_cast<size_t>(
+      std::lower_bound(resp.stamp.begin(), resp.stamp.end(), cmd.stamp.front()) -
+      resp.stamp.begin());
+  size_t measured = 0;
+  if (first < resp.stamp.size()) {
+    const int64_t t0 = resp.stamp[first];
+    // Differences of integer nanoseconds: epoch stamps in double seconds keep only ~0.2 us.
+    auto push = [&](int64_t stamp, double u, double y) {
+      log.t.push_back(static_cast<double>(stamp - t0) * 1e-9);
+      log.u.push_back(u);
+      log.y.push_back(y);
+    };
+    size_t next = 0;  // first command not yet in effect
+    while (next < cmd.stamp.size() && cmd.stamp[next] <= t0) ++next;
+    double held = cmd.value[next - 1];
+    for (size_t i = first; i < resp.stamp.size(); ++i) {
+      for (; next < cmd.stamp.size() && cmd.stamp[next] <= resp.stamp[i]; ++next) {
+        const double u = cmd.value[next];
+        if (u != held && cmd.stamp[next] < resp.stamp[i]) {
+          // Several changes at one stamp: the last one counts.
+          if (std::isnan(log.y.back()) && log.t.back() == (cmd.stamp[next] - t0) * 1e-9)
+            log.u.back() = u;
+          else
+            push(cmd.stamp[next], u, NAN);
+        }
+        held = u;
+      }
+      push(resp.stamp[i], held, resp.value[i]);
+      ++measured;
+    }
+  }
+  if (measured < kMinResponseSamples)
     throw InputError(path, 0, "channel '" + std::string(channel_name(ch)) + "' (" + log.source +
-                                  ") has only " + std::to_string(log.t.size()) +
+                                  ") has only " + std::to_string(measured) +
                                   " samples (responses at or after the first command, of " +
                                   std::to_string(resp.stamp.size()) +
                                   " responses); identifying a plant needs at least " +

@@ -163,14 +163,15 @@ struct BaseLog {
   bool second_command = false;     // a safety filter's output too, typed by schema only
   bool odometry_only = false;
   double duration = 40;
+  double odometry_period = 0.01;  // s
 };
 
 // The controller's VelocityCommand at 30 Hz (camera-paced, jittered) and the base's odometry
-// at 100 Hz, both sampled at their own clocks.
+// (100 Hz unless told), both sampled at their own clocks.
 std::string write_base_log(const std::string& name, const BaseLog& b) {
   std::mt19937_64 rng(7);
   const std::vector<int64_t> cmd_at = stamps(b.duration, 1.0 / 30, 0.007, 0.1, rng);
-  const std::vector<int64_t> odom_at = stamps(b.duration, 0.01, 0.0031, 0.05, rng);
+  const std::vector<int64_t> odom_at = stamps(b.duration, b.odometry_period, 0.0031, 0.05, rng);
   std::vector<double> w = steps(cmd_at, 0.6, false, rng), v = steps(cmd_at, 0.25, true, rng);
   if (!b.turn) std::fill(w.begin(), w.end(), 0.0);
   if (!b.drive) std::fill(v.begin(), v.end(), 0.0);
@@ -192,7 +193,7 @@ std::string write_base_log(const std::string& name, const BaseLog& b) {
   double theta = 0;
   for (size_t i = 0; i < odom_at.size(); ++i) {
     const int64_t t = kBoot + odom_at[i];
-    theta += wm[i] * 0.01;
+    theta += wm[i] * b.odometry_period;
     log.add(odom, t, rec::to_json(tether::OdometryPose{0, 0, theta, vm[i], wm[i]}, t));
   }
   return log.close();
@@ -238,9 +239,7 @@ const nlohmann::json* channel(const nlohmann::json& j, const std::string& name) 
   return nullptr;
 }
 
-// Identified within 10% of the truth in tau and delay, 5% in K. Sampling the held command
-// at the response's stamps sees each change up to one response period late, so the delay
-// comes out short by about half a period (5 ms at 100 Hz, 2.5 ms at 200 Hz).
+// Identified within 10% of the truth in tau and delay, 5% in K.
 void expect_plant(const nlohmann::json& c, const Plant& truth) {
   EXPECT_NEAR(c["tau"].get<double>(), truth.tau, 0.1 * truth.tau) << c.dump();
   EXPECT_NEAR(c["delay"].get<double>(), truth.delay, 0.1 * truth.delay) << c.dump();
@@ -284,21 +283,62 @@ TEST(GainsLog, AlignsAtTheResponseStampsWithTheCommandHeld) {
   EXPECT_EQ(logs[0].source, "base.cmd:angular -> odom:angular_velocity.z");
   EXPECT_EQ(logs[1].channel, Channel::Speed);
   EXPECT_EQ(logs[1].source, "base.cmd:linear -> odom:linear_velocity.x");
-  // Odometry 0 (at -5 ms) comes before any command: dropped; odometry k then holds the
-  // command of floor(stamp / 25 ms).
-  ASSERT_EQ(logs[0].t.size(), 19u);
-  for (size_t i = 0; i < 19; ++i) {
-    const int k = static_cast<int>(i) + 1;
+  EXPECT_NEAR(logs[0].period_s, 0.025, 1e-12);  // the commands' step: the controller's period
+
+  // Odometry 0 (at -5 ms) comes before any command: dropped. Odometry k holds the command of
+  // floor(stamp / 25 ms). Commands 2 to 7 change between two odometry stamps: each adds a
+  // sample at its own stamp without a response; command 1 shares odometry 3's stamp.
+  struct Sample {
+    int64_t ns;
+    double rot_u, speed_u, rot_y, speed_y;
+  };
+  std::vector<Sample> expected;
+  for (int k = 1; k < 20; ++k) {
     const int held = static_cast<int>(odom_ns(k) / 25'000'000);
-    EXPECT_EQ(logs[0].t[i], static_cast<double>(odom_ns(k) - odom_ns(1)) * 1e-9) << i;
-    EXPECT_EQ(logs[0].u[i], 1.0 + held) << i;
-    EXPECT_EQ(logs[0].y[i], 100.0 + k) << i;
-    EXPECT_EQ(logs[1].t[i], logs[0].t[i]) << i;
-    EXPECT_EQ(logs[1].u[i], 0.1 * held) << i;
-    EXPECT_EQ(logs[1].y[i], -1.0 * k) << i;
+    expected.push_back({odom_ns(k), 1.0 + held, 0.1 * held, 100.0 + k, -1.0 * k});
   }
-  EXPECT_EQ(logs[0].u[2], 2.0);  // odometry 3 sits on command 1's stamp
-  EXPECT_NEAR(logs[0].t[18], 0.180000018, 1e-15);  // ns kept: kBoot in double s would lose them
+  for (int c = 2; c < 8; ++c) expected.push_back({c * 25'000'000LL, 1.0 + c, 0.1 * c, NAN, NAN});
+  std::sort(expected.begin(), expected.end(),
+            [](const Sample& a, const Sample& b) { return a.ns < b.ns; });
+  ASSERT_EQ(logs[0].t.size(), expected.size());
+  ASSERT_EQ(logs[1].t.size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    const Sample& e = expected[i];
+    EXPECT_EQ(logs[0].t[i], static_cast<double>(e.ns - odom_ns(1)) * 1e-9) << i;
+    EXPECT_EQ(logs[0].u[i], e.rot_u) << i;
+    EXPECT_EQ(logs[1].u[i], e.speed_u) << i;
+    if (std::isnan(e.rot_y)) {
+      EXPECT_TRUE(std::isnan(logs[0].y[i]) && std::isnan(logs[1].y[i])) << i;
+    } else {
+      EXPECT_EQ(logs[0].y[i], e.rot_y) << i;
+      EXPECT_EQ(logs[1].y[i], e.speed_y) << i;
+    }
+    EXPECT_EQ(logs[1].t[i], logs[0].t[i]) << i;
+  }
+  EXPECT_EQ(logs[0].u[2], 2.0);  // odometry 3 sits on command 1's stamp: it holds command 1
+  // ns kept: kBoot in double seconds would lose them.
+  EXPECT_NEAR(logs[0].t.back(), 0.180000018, 1e-15);
+}
+
+TEST(GainsLogCli, DelayDoesNotDependOnTheOdometryRate) {
+  // At 20 Hz odometry a command change is seen up to 50 ms late at the next odometry stamp;
+  // its own sample keeps the identified delay on the truth.
+  BaseLog b;
+  b.odometry_period = 0.05;
+  b.duration = 60;
+  const std::string log = write_base_log("slow_odometry.mcap", b);
+  const CliRun r = run_tether("fit gains " + log + " --out " + tether_test::scratch_path("g.yaml"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = r.last();
+  const nlohmann::json* rot = channel(j, "rotation");
+  const nlohmann::json* speed = channel(j, "speed");
+  ASSERT_TRUE(rot && speed) << j.dump();
+  expect_plant(*rot, kRotation);
+  expect_plant(*speed, kSpeed);
+  std::printf("20 Hz odometry: rotation delay %.4f s (truth %.2f), speed delay %.4f s "
+              "(truth %.2f)\n",
+              (*rot)["delay"].get<double>(), kRotation.delay, (*speed)["delay"].get<double>(),
+              kSpeed.delay);
 }
 
 TEST(GainsLogCli, BaseLogGivesRotationAndSpeed) {
