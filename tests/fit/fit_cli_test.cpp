@@ -1,14 +1,13 @@
 // `tether fit kalman` / `tether fit gains` as users run them: the JSON contract on the last
 // line, the files written, and bad input answered with exit code 2 and FILE:LINE messages.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_run.hpp"
 #include "control_laws.hpp"
 #include "kalman_cv_model.hpp"
 #include "scratch.hpp"
@@ -17,38 +16,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-  nlohmann::ordered_json last() const {
-    std::istringstream in(out);
-    std::string line, last;
-    while (std::getline(in, line))
-      if (!line.empty()) last = line;
-    return nlohmann::ordered_json::parse(last);
-  }
-};
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using tether_test::CliRun;
+using tether_test::run_tether;
+using tether_test::slurp;
 
 const fs::path kDir = tether_test::scratch_dir();
-
-CliRun run_tether(const std::string& args) {
-  fs::create_directories(kDir);
-  const std::string o = (kDir / "stdout").string(), e = (kDir / "stderr").string();
-  const std::string cmd = std::string(TETHER_BINARY_DIR) + "/bin/tether " + args + " >" + o + " 2>" + e;
-  CliRun r;
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
-}
 
 std::string write(const std::string& name, const std::string& text) {
   fs::create_directories(kDir);

@@ -3,18 +3,17 @@
 // by type, the head's named with --command/--response, a constant axis skipped, truncated logs,
 // and errors that name the file, topic and field.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
+#include "cli_run.hpp"
 #include "control_laws.hpp"
 #include "mcap_writer.hpp"
 #include "message_codec.hpp"
@@ -34,30 +33,8 @@ namespace {
 // nanoseconds, so the reader must subtract in integers.
 constexpr int64_t kBoot = 1'728'000'123'456'789LL;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-  nlohmann::json last() const {
-    std::istringstream in(out);
-    std::string line, last;
-    while (std::getline(in, line))
-      if (!line.empty()) last = line;
-    return nlohmann::json::parse(last);
-  }
-};
-
-CliRun run_tether(const std::string& args) {
-  const std::string o = tether_test::scratch_path("stdout");
-  const std::string e = tether_test::scratch_path("stderr");
-  const std::string cmd =
-      std::string(TETHER_BINARY_DIR) + "/bin/tether " + args + " >" + o + " 2>" + e;
-  CliRun r;
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = tether_test::slurp(o);
-  r.err = tether_test::slurp(e);
-  return r;
-}
+using tether_test::CliRun;
+using tether_test::run_tether;
 
 // Messages of several channels, written in stamp order as a recorder receives them.
 class LogWriter {
