@@ -38,7 +38,7 @@ class ColourPersonDetectorNode : public Node {
     s.param("face_area_min_ratio", 0.1, "face area / reference: lower bound").min(0);
     s.param("face_area_max_ratio", 10.0, "face area / reference: upper bound").min(0);
     s.param("shirt_area_min_ratio", 0.2, "shirt area / reference: lower bound").min(0);
-    s.param("shirt_area_max_ratio", 5.0, "shirt area / reference: upper bound").min(0);
+    s.param("shirt_area_max_ratio", 10.0, "shirt area / reference: upper bound").min(0);
     s.param("min_window", 24, "px: smallest search window").min(1);
     s.param("debug", false, "compute the debug image");
   }

@@ -16,7 +16,9 @@ struct SelectionRule {
   double face_area_min_ratio = 0.1;   ///< face area / reference face area, when known
   double face_area_max_ratio = 10.0;
   double shirt_area_min_ratio = 0.2;  ///< shirt area / reference shirt area, when known
-  double shirt_area_max_ratio = 5.0;
+  /// A box-fitted reference counts the torso part of the box, about a third of the shirt, so
+  /// the bound leaves room for a person who walks up to the robot (area ~ 1/distance^2).
+  double shirt_area_max_ratio = 10.0;
   double shirt_face_min_ratio = 0.5;  ///< shirt area / face area
   double shirt_face_max_ratio = 60.0;
   /// Horizontal alignment: |face.cx - shirt.cx| <= this * (shirt box width / 2 + face box

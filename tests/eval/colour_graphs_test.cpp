@@ -5,6 +5,7 @@
 #include <tether/runtime.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/videoio.hpp>
@@ -90,6 +91,41 @@ TEST(ColourGraphs, TrackVideoGraphRunsOnCrossingAndSmoothsTheDetections) {
     if (det[i].present) {
       EXPECT_TRUE(kf[i].present) << "frame " << i + 1;
     }
+}
+
+TEST(ColourGraphs, DemoGraphKeepsThePersonAsItComesNearer) {
+  // graphs/demo.yaml as `make demo` runs it: the generated person sways across the view and
+  // comes up to 1.2 times its first size (its shirt then holds 3 to 4 times the torso part the
+  // reference area was counted on); the track must hold throughout, on the face.
+  const fs::path out = tether_test::scratch_dir() / "demo";
+  Diagnostics d;
+  GraphDesc g = load_graph_file(kGraphs + "demo.yaml", d);
+  for (const std::string& s : {"overlay.path=" + (out / "overlay.avi").string(),
+                               "targets.path=" + (out / "kf.csv").string(),
+                               "head_commands.path=" + (out / "head.csv").string(),
+                               "base_commands.path=" + (out / "base.csv").string()})
+    apply_override(g, s, d);
+  const std::string truth_csv = (out / "truth.csv").string();
+  g.add_node("truth", "target_csv_writer").params["path"] = YAML::Node(truth_csv);
+  g.add_edge("frames.truth", "truth.target");
+  ASSERT_TRUE(d.ok()) << d.format();
+  const RunResult r = tether_test::run_deterministic(g);
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto kf = read_targets(out / "kf.csv"), truth = read_targets(out / "truth.csv");
+  ASSERT_EQ(kf.size(), 300u);
+  ASSERT_EQ(truth.size(), 300u);
+  int tracked = 0;
+  double error = 0;
+  for (size_t i = 0; i < kf.size(); ++i) {
+    if (!kf[i].present) continue;
+    ++tracked;
+    error += std::hypot(kf[i].cx - truth[i].cx, kf[i].cy - truth[i].cy);
+  }
+  EXPECT_GE(tracked, 295);
+  ASSERT_GT(tracked, 0);
+  EXPECT_LT(error / tracked, 4.0) << "mean distance to the true face centre, px";
+  std::printf("demo graph: tracked %d of 300 frames, mean face-centre error %.2f px\n", tracked,
+              error / tracked);
 }
 
 TEST(ColourGraphs, TrackVideoGraphRunsOnTheSampleVideo) {
