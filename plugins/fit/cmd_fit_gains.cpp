@@ -109,7 +109,8 @@ void run(const GainsArgs& a) {
       const std::string name = channel_name(log.channel);
       std::cerr << elapsed() << name << ": identifying a "
                 << plant_kind_name(plant_kind_for(log.channel)) << " plant from "
-                << std::count_if(log.y.begin(), log.y.end(), [](double y) { return !std::isnan(y); })
+                << std::count_if(log.y.begin(), log.y.end(),
+                                 [](double y) { return !std::isnan(y); })
                 << " samples of " << log.file
                 << (log.source.empty() ? "" : " (" + log.source + ")") << "\n";
       const PlantFit pf = identify_plant(log, plant_kind_for(log.channel), a.max_delay);

@@ -64,8 +64,9 @@ CsvTable CsvTable::read(const std::string& path) {
     const size_t size = static_cast<size_t>(st.st_size);
     void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
     if (p != MAP_FAILED) {
-      t.text_ = std::shared_ptr<const char>(
-          static_cast<const char*>(p), [size](const char* q) { ::munmap(const_cast<char*>(q), size); });
+      t.text_ = std::shared_ptr<const char>(static_cast<const char*>(p), [size](const char* q) {
+        ::munmap(const_cast<char*>(q), size);
+      });
       t.text_size_ = size;
     }
   }
@@ -121,9 +122,10 @@ CsvTable CsvTable::read(const std::string& path) {
       continue;
     }
     if (row.size() != t.header_.size())
-      throw InputError(path, n, "row has " + std::to_string(row.size()) + " cells but the header (line " +
-                                    std::to_string(t.header_line_) + ") has " +
-                                    std::to_string(t.header_.size()) + ": " + join(t.header_));
+      throw InputError(path, n,
+                       "row has " + std::to_string(row.size()) + " cells but the header (line " +
+                           std::to_string(t.header_line_) + ") has " +
+                           std::to_string(t.header_.size()) + ": " + join(t.header_));
     t.cells_.insert(t.cells_.end(), row.begin(), row.end());
     t.lines_.push_back(n);
   }

@@ -16,7 +16,8 @@ namespace tether_test {
 inline std::filesystem::path scratch_dir() {
   namespace fs = std::filesystem;
   static const fs::path dir = [] {
-    const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
+    const fs::path base =
+        fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
     fs::path d = base / ("tether_test_" + std::to_string(::getpid()));
     fs::create_directories(d);
     struct Cleanup : ::testing::Environment {
