@@ -31,27 +31,14 @@ void binomial_row_vertical(const uint16_t* a, const uint16_t* b, const uint16_t*
 void binomial_smooth(const cv::Mat& src, cv::Mat& dst) {
   if (src.depth() != CV_8U || src.channels() < 1 || src.channels() > 4)
     throw std::invalid_argument("binomial_smooth: expected an 8-bit image with 1-4 channels");
-  const int w = src.cols, h = src.rows, ch = src.channels(), n = w * ch;
   cv::Mat out(src.size(), src.type());
   if (src.empty()) {
     dst = out;
     return;
   }
-  std::vector<uint16_t> rows(3 * static_cast<size_t>(n));
-  uint16_t* ring[3] = {rows.data(), rows.data() + n, rows.data() + 2 * n};
-  // ring[(y+1) % 3] holds row y's horizontal pass; rows -1 and h replicate rows 0 and h-1.
-  binomial_row_horizontal(src.ptr<uint8_t>(0), ring[1], w, ch);
-  for (int y = 0; y < h; ++y) {
-    const uint16_t* above = y == 0 ? ring[1] : ring[y % 3];
-    const uint16_t* here = ring[(y + 1) % 3];
-    const uint16_t* below = here;
-    if (y + 1 < h) {
-      uint16_t* next = ring[(y + 2) % 3];
-      binomial_row_horizontal(src.ptr<uint8_t>(y + 1), next, w, ch);
-      below = next;
-    }
-    binomial_row_vertical(above, here, below, out.ptr<uint8_t>(y), n);
-  }
+  std::vector<uint16_t> ring;
+  binomial_rows(
+      src, ring, [&](int y) { return out.ptr<uint8_t>(y); }, [](int, const uint8_t*) {});
   dst = out;
 }
 

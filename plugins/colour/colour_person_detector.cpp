@@ -60,30 +60,18 @@ void ColourPersonDetector::rebuild_tables() {
 
 // Smoothing (two [1 2 1] passes), rg cell through the LUT and class table, one row at a time.
 void ColourPersonDetector::segment(const cv::Mat& roi) {
-  const int w = roi.cols, h = roi.rows, n = 3 * w;
-  hrows_.resize(3 * static_cast<size_t>(n));
-  srow_.resize(n);
+  const int w = roi.cols, h = roi.rows;
+  srow_.resize(3 * static_cast<size_t>(w));
   raw_face_.create(h, w, CV_8UC1);
   raw_shirt_.create(h, w, CV_8UC1);
   if (config_.debug) {
     face_prob_.create(h, w, CV_8UC1);
     shirt_prob_.create(h, w, CV_8UC1);
   }
-  uint16_t* ring[3] = {hrows_.data(), hrows_.data() + n, hrows_.data() + 2 * n};
-  binomial_row_horizontal(roi.ptr<uint8_t>(0), ring[1], w, 3);
   const uint8_t* cls = wide_classes_.data();
   band_first_ = band_last_ = -1;
-  for (int y = 0; y < h; ++y) {
-    const uint16_t* above = y == 0 ? ring[1] : ring[y % 3];
-    const uint16_t* here = ring[(y + 1) % 3];
-    const uint16_t* below = here;
-    if (y + 1 < h) {
-      uint16_t* next = ring[(y + 2) % 3];
-      binomial_row_horizontal(roi.ptr<uint8_t>(y + 1), next, w, 3);
-      below = next;
-    }
-    binomial_row_vertical(above, here, below, srow_.data(), n);
-    const uint8_t* s = srow_.data();
+  binomial_rows(roi, hrows_, [&](int) { return srow_.data(); }, [&](int y, const uint8_t* row) {
+    const uint8_t* s = row;
     uint8_t* f = raw_face_.ptr<uint8_t>(y);
     uint8_t* sh = raw_shirt_.ptr<uint8_t>(y);
     uint8_t any = 0;
@@ -100,7 +88,7 @@ void ColourPersonDetector::segment(const cv::Mat& roi) {
       band_last_ = y;
     }
     if (config_.debug) {
-      s = srow_.data();
+      s = row;
       uint8_t* fp = face_prob_.ptr<uint8_t>(y);
       uint8_t* sp = shirt_prob_.ptr<uint8_t>(y);
       for (int x = 0; x < w; ++x, s += 3) {
@@ -109,7 +97,7 @@ void ColourPersonDetector::segment(const cv::Mat& roi) {
         sp[x] = shirt_table_[c];
       }
     }
-  }
+  });
 }
 
 Detection ColourPersonDetector::detect(const cv::Mat& bgr, const cv::Rect& window) {
