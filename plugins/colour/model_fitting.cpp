@@ -77,22 +77,26 @@ int count_model_pixels(const cv::Mat& bgr, const cv::Mat& mask, const cv::Rect& 
   return n;
 }
 
-cv::Rect head_region(const cv::Rect2d& b, const BoxLayout& l, cv::Size image) {
-  const double w = b.width * l.head_width;
-  const cv::Rect2d r(b.x + 0.5 * (b.width - w), b.y + l.head_top * b.height, w,
-                     (l.head_bottom - l.head_top) * b.height);
+namespace {
+
+// A horizontally centred band of box `b`: `width` of its width, rows `top` to `bottom` of its
+// height (shares), clipped to the image and at least one pixel.
+cv::Rect box_band(const cv::Rect2d& b, double width, double top, double bottom, cv::Size image) {
+  const double w = b.width * width;
+  const cv::Rect2d r(b.x + 0.5 * (b.width - w), b.y + top * b.height, w, (bottom - top) * b.height);
   return cv::Rect(cvRound(r.x), cvRound(r.y), std::max(1, cvRound(r.width)),
                   std::max(1, cvRound(r.height))) &
          cv::Rect(0, 0, image.width, image.height);
 }
 
+}  // namespace
+
+cv::Rect head_region(const cv::Rect2d& b, const BoxLayout& l, cv::Size image) {
+  return box_band(b, l.head_width, l.head_top, l.head_bottom, image);
+}
+
 cv::Rect torso_region(const cv::Rect2d& b, const BoxLayout& l, cv::Size image) {
-  const double w = b.width * l.torso_width;
-  const cv::Rect2d r(b.x + 0.5 * (b.width - w), b.y + l.torso_top * b.height, w,
-                     (l.torso_bottom - l.torso_top) * b.height);
-  return cv::Rect(cvRound(r.x), cvRound(r.y), std::max(1, cvRound(r.width)),
-                  std::max(1, cvRound(r.height))) &
-         cv::Rect(0, 0, image.width, image.height);
+  return box_band(b, l.torso_width, l.torso_top, l.torso_bottom, image);
 }
 
 ColourModelPair fit_models_from_box(const cv::Mat& bgr, const cv::Rect2d& person_box,
