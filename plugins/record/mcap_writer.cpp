@@ -10,6 +10,30 @@ namespace tether::record {
 
 using namespace mcap;
 
+namespace {
+
+// Schema and Channel records: written when declared, and again in the summary.
+std::string schema_record(const McapSchema& s) {
+  RecordBuilder r;
+  r.u16(s.id);
+  r.str(s.name);
+  r.str(s.encoding);
+  r.str(s.data);
+  return r.record(kSchema);
+}
+
+std::string channel_record(const McapChannel& c) {
+  RecordBuilder r;
+  r.u16(c.id);
+  r.u16(c.schema_id);
+  r.str(c.topic);
+  r.str(c.message_encoding);
+  r.string_map(c.metadata);
+  return r.record(kChannel);
+}
+
+}  // namespace
+
 McapWriter::McapWriter(const std::string& path, McapWriterOptions options)
     : path_(path), options_(std::move(options)) {
   file_.reset(std::fopen(path.c_str(), "wb"));
@@ -53,12 +77,7 @@ uint16_t McapWriter::add_schema(const std::string& name, const std::string& enco
   if (schemas_.size() >= std::numeric_limits<uint16_t>::max() - 1)
     throw McapError("log '" + path_ + "': too many schemas");
   McapSchema s{static_cast<uint16_t>(schemas_.size() + 1), name, encoding, data};
-  RecordBuilder r;
-  r.u16(s.id);
-  r.str(s.name);
-  r.str(s.encoding);
-  r.str(s.data);
-  write_raw(r.record(kSchema), true);
+  write_raw(schema_record(s), true);
   flush();
   schemas_.push_back(std::move(s));
   return schemas_.back().id;
@@ -75,13 +94,7 @@ uint16_t McapWriter::add_channel(uint16_t schema_id, const std::string& topic,
                     std::to_string(schema_id));
   McapChannel c{static_cast<uint16_t>(channels_.size()), schema_id, topic, message_encoding,
                 metadata};
-  RecordBuilder r;
-  r.u16(c.id);
-  r.u16(c.schema_id);
-  r.str(c.topic);
-  r.str(c.message_encoding);
-  r.string_map(c.metadata);
-  write_raw(r.record(kChannel), true);
+  write_raw(channel_record(c), true);
   flush();
   channel_counts_[c.id] = 0;
   channels_.push_back(std::move(c));
@@ -119,23 +132,8 @@ std::string McapWriter::summary_records(uint64_t summary_start, std::string* off
     out += records;
   };
   std::string schemas, channels;
-  for (const McapSchema& s : schemas_) {
-    RecordBuilder r;
-    r.u16(s.id);
-    r.str(s.name);
-    r.str(s.encoding);
-    r.str(s.data);
-    schemas += r.record(kSchema);
-  }
-  for (const McapChannel& c : channels_) {
-    RecordBuilder r;
-    r.u16(c.id);
-    r.u16(c.schema_id);
-    r.str(c.topic);
-    r.str(c.message_encoding);
-    r.string_map(c.metadata);
-    channels += r.record(kChannel);
-  }
+  for (const McapSchema& s : schemas_) schemas += schema_record(s);
+  for (const McapChannel& c : channels_) channels += channel_record(c);
   RecordBuilder st;
   st.u64(message_count_);
   st.u16(static_cast<uint16_t>(schemas_.size()));
