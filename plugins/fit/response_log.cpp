@@ -1,13 +1,13 @@
 #include "response_log.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <numeric>
 #include <stdexcept>
 
 #include "csv_table.hpp"
+#include "mcap_reader.hpp"
 #include "track_data.hpp"
 
 namespace tether::fit {
@@ -84,21 +84,13 @@ void read_response_csv(const std::string& path, const std::string& default_chann
 
 }  // namespace
 
-bool is_mcap_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char head[8] = {};
-  in.read(head, sizeof head);
-  static const char magic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-  return in.gcount() == 8 && std::memcmp(head, magic, 8) == 0;
-}
-
 std::vector<ResponseLog> read_response_logs(const std::vector<std::string>& paths,
                                             const ResponseLogOptions& options,
                                             std::vector<std::string>* notes) {
   check_response_options(options);
   std::vector<ResponseLog> out;
   for (const std::string& path : paths) {
-    if (is_mcap_file(path)) {
+    if (record::is_mcap_file(path)) {
       for (ResponseLog& log : read_response_mcap(path, options, notes))
         out.push_back(std::move(log));
     } else {

@@ -62,8 +62,6 @@ std::vector<ResponseLog> read_response_logs(const std::vector<std::string>& path
 /// Throws std::invalid_argument when --command and --response do not come together with
 /// --channel.
 void check_response_options(const ResponseLogOptions& options);
-/// True when the file starts with the MCAP magic.
-bool is_mcap_file(const std::string& path);
 /// The channels of one MCAP log (see read_response_logs).
 std::vector<ResponseLog> read_response_mcap(const std::string& path,
                                             const ResponseLogOptions& options,

@@ -1,7 +1,7 @@
 // Picks the reader for each input file by its content, so users can mix formats freely.
-#include <cstring>
 #include <fstream>
 
+#include "mcap_reader.hpp"
 #include "track_readers.hpp"
 
 namespace tether::fit {
@@ -9,12 +9,7 @@ namespace tether::fit {
 TrackFormat sniff_track_format(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open file");
-  char head[8] = {};
-  in.read(head, sizeof head);
-  static const unsigned char magic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
-  if (in.gcount() == 8 && std::memcmp(head, magic, 8) == 0) return TrackFormat::Mcap;
-  in.clear();
-  in.seekg(0);
+  if (record::is_mcap_file(path)) return TrackFormat::Mcap;
   std::string line;
   while (std::getline(in, line)) {
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;

@@ -325,6 +325,14 @@ void McapReader::scan() {
   }
 }
 
+bool is_mcap_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[kMagicSize] = {};
+  in.read(head, sizeof head);
+  return static_cast<size_t>(in.gcount()) == kMagicSize &&
+         std::memcmp(head, kMagic, kMagicSize) == 0;
+}
+
 std::vector<DecodedMessage> read_channel(const std::string& path, const std::string& topic,
                                          McapStatus* status) {
   McapReader reader(path);

@@ -103,6 +103,10 @@ struct DecodedMessage {
   nlohmann::json json;      ///< the message as written (see docs/recording.md for fields)
 };
 
+/// True when the file starts with the MCAP magic (false when it cannot be read): for tools that
+/// take logs and other formats alike.
+bool is_mcap_file(const std::string& path);
+
 /// Every message of `topic` in `path`, in log-time order (stable for equal stamps). Throws
 /// McapError when the file is not MCAP, the topic is missing (the error lists the topics) or a
 /// message is not valid JSON. A damaged or truncated log gives its readable part; `status`
