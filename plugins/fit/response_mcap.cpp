@@ -143,16 +143,9 @@ struct Reading {
     if (c->message_encoding != "json")
       throw InputError(path, 0, what(command, topic) + " is encoded as '" + c->message_encoding +
                                     "'; fit gains reads JSON channels (tether's recorder)");
-    std::vector<rec::McapMessageRef> refs;
-    for (const rec::McapMessageRef& m : reader.messages())
-      if (m.channel_id == c->id) refs.push_back(m);
+    const std::vector<rec::McapMessageRef> refs = reader.messages_of(*c);
     if (refs.empty())
       throw InputError(path, 0, what(command, topic) + " has no messages" + truncation());
-    // Log-time order, stable for equal stamps, as read_channel gives it.
-    std::stable_sort(refs.begin(), refs.end(),
-                     [](const rec::McapMessageRef& a, const rec::McapMessageRef& b) {
-                       return a.log_time < b.log_time;
-                     });
     Stream s;
     s.topic = topic;
     for (size_t i = 0; i < refs.size(); ++i) {

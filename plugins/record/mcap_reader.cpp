@@ -43,6 +43,16 @@ McapReader::McapReader(const std::string& path) : path_(path) {
   scan();
 }
 
+std::vector<McapMessageRef> McapReader::messages_of(const McapChannel& channel) const {
+  std::vector<McapMessageRef> refs;
+  for (const McapMessageRef& m : messages_)
+    if (m.channel_id == channel.id) refs.push_back(m);
+  std::stable_sort(refs.begin(), refs.end(), [](const McapMessageRef& a, const McapMessageRef& b) {
+    return a.log_time < b.log_time;
+  });
+  return refs;
+}
+
 const McapChannel* McapReader::find_topic(const std::string& topic) const {
   for (const auto& [id, c] : channels_)
     if (c.topic == topic) return &c;
@@ -352,12 +362,7 @@ std::vector<DecodedMessage> read_channel(const std::string& path, const std::str
                     channel->message_encoding + "', not json");
   const McapSchema* schema = reader.schema_of(*channel);
   auto meta = channel->metadata.find("tether_type");
-  std::vector<McapMessageRef> refs;
-  for (const McapMessageRef& m : reader.messages())
-    if (m.channel_id == channel->id) refs.push_back(m);
-  std::stable_sort(refs.begin(), refs.end(), [](const McapMessageRef& a, const McapMessageRef& b) {
-    return a.log_time < b.log_time;
-  });
+  const std::vector<McapMessageRef> refs = reader.messages_of(*channel);
   std::vector<DecodedMessage> out;
   out.reserve(refs.size());
   for (const McapMessageRef& m : refs) {

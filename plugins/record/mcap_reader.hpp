@@ -71,6 +71,8 @@ class McapReader {
   const std::map<uint16_t, McapSchema>& schemas() const { return schemas_; }
   const std::map<uint16_t, McapChannel>& channels() const { return channels_; }
   const std::vector<McapMessageRef>& messages() const { return messages_; }
+  /// The messages of one channel in log-time order (file order for equal stamps).
+  std::vector<McapMessageRef> messages_of(const McapChannel& channel) const;
   const McapStatus& status() const { return status_; }
 
   /// The channel with this topic, or null.
