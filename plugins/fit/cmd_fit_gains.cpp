@@ -65,13 +65,6 @@ ControllerDefaults controller_defaults(Channel c) {
   return d;
 }
 
-double median_period(const ResponseLog& log) {
-  std::vector<double> dt;
-  for (size_t i = 1; i < log.t.size(); ++i) dt.push_back(log.t[i] - log.t[i - 1]);
-  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
-  return dt[dt.size() / 2];
-}
-
 void run(const GainsArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -115,7 +108,7 @@ void run(const GainsArgs& a) {
                 << (log.source.empty() ? "" : " (" + log.source + ")") << "\n";
       const PlantFit pf = identify_plant(log, plant_kind_for(log.channel), a.max_delay);
       ControllerDefaults d = controller_defaults(log.channel);
-      d.loop.period_s = log.period_s > 0 ? log.period_s : median_period(log);
+      d.loop.period_s = log.period_s;
       d.loop.max_overshoot = a.max_overshoot;
       d.loop.max_saturated = a.max_saturated;
       d.loop.ref_distance_m = a.ref_distance;

@@ -78,11 +78,21 @@ void read_response_csv(const std::string& path, const std::string& default_chann
     log.channel = ch;
     log.file = path;
     for (const Row& r : v) log.t.push_back(r.t), log.u.push_back(r.u), log.y.push_back(r.y);
+    log.period_s = median_step(log.t);  // a row per controller period
     out->push_back(std::move(log));
   }
 }
 
 }  // namespace
+
+double median_step(const std::vector<double>& t) {
+  if (t.size() < 2) return 0;
+  std::vector<double> dt;
+  dt.reserve(t.size() - 1);
+  for (size_t i = 1; i < t.size(); ++i) dt.push_back(t[i] - t[i - 1]);
+  std::nth_element(dt.begin(), dt.begin() + dt.size() / 2, dt.end());
+  return dt[dt.size() / 2];
+}
 
 std::vector<ResponseLog> read_response_logs(const std::vector<std::string>& paths,
                                             const ResponseLogOptions& options,

@@ -25,8 +25,13 @@ struct ResponseLog {
   /// time (s, increasing), command (held until the next sample), response. MCAP logs add a
   /// sample where the command changes between two responses, with y NaN (not measured then).
   std::vector<double> t, u, y;
-  double period_s = 0;  ///< the controller's period; 0: the median step of t
+  /// The controller's period, s, which the tuning simulates at: the median step of the
+  /// commands (CSV: of the rows).
+  double period_s = 0;
 };
+
+/// The median of the steps between consecutive values of `t` (0 for fewer than two values).
+double median_step(const std::vector<double>& t);
 
 /// Fewest samples a channel needs: a plant is identified from a few seconds of changing commands.
 constexpr size_t kMinResponseSamples = 10;

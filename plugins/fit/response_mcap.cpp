@@ -207,12 +207,9 @@ ResponseLog align(const std::string& path, Channel ch, const Stream& cmd, const 
                                     std::to_string(i) + " and " + std::to_string(i + 1) +
                                     " have the same stamp (" + std::to_string(resp.stamp[i]) +
                                     " ns): a response needs one value per time");
-  std::vector<int64_t> steps;
-  for (size_t i = 1; i < cmd.stamp.size(); ++i) steps.push_back(cmd.stamp[i] - cmd.stamp[i - 1]);
-  if (!steps.empty()) {
-    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-    log.period_s = static_cast<double>(steps[steps.size() / 2]) * 1e-9;
-  }
+  std::vector<double> command_t;  // s from the first command, from integer ns
+  for (int64_t s : cmd.stamp) command_t.push_back(static_cast<double>(s - cmd.stamp[0]) * 1e-9);
+  log.period_s = median_step(command_t);
   const size_t first = static_cast<size_t>(
       std::lower_bound(resp.stamp.begin(), resp.stamp.end(), cmd.stamp.front()) -
       resp.stamp.begin());
@@ -244,6 +241,7 @@ ResponseLog align(const std::string& path, Channel ch, const Stream& cmd, const 
       ++measured;
     }
   }
+  if (log.period_s <= 0) log.period_s = median_step(log.t);  // a single command
   if (measured < kMinResponseSamples)
     throw InputError(path, 0, "channel '" + std::string(channel_name(ch)) + "' (" + log.source +
                                   ") has only " + std::to_string(measured) +
