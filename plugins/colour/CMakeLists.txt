@@ -2,30 +2,30 @@
 # in the colour_person_detector plugin, and the `tether colour-model` / `tether bench colour`
 # commands.
 add_library(tether_colour STATIC
-  rg_lut.cpp
-  binomial_smooth.cpp
-  gaussian_colour_model.cpp
-  probability_table.cpp
-  morphology.cpp
-  dilate_until_touch.cpp
-  connected_components.cpp
-  person_selector.cpp
-  model_adaptation.cpp
-  model_fitting.cpp
-  colour_person_detector.cpp)
-target_include_directories(tether_colour PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  lib/rg_lut.cpp
+  lib/binomial_smooth.cpp
+  lib/gaussian_colour_model.cpp
+  lib/probability_table.cpp
+  lib/morphology.cpp
+  lib/dilate_until_touch.cpp
+  lib/connected_components.cpp
+  lib/person_selector.cpp
+  lib/model_adaptation.cpp
+  lib/model_fitting.cpp
+  lib/colour_person_detector.cpp)
+target_include_directories(tether_colour PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(tether_colour PUBLIC opencv_core Eigen3::Eigen yaml-cpp)
 # The per-pixel loops are written to vectorise; -O3 lets GCC do it in RelWithDebInfo too.
 target_compile_options(tether_colour PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 
-tether_add_plugin(colour_person_detector SOURCES colour_person_detector_plugin.cpp
+tether_add_plugin(colour_person_detector SOURCES nodes/colour_person_detector_plugin.cpp
   LIBRARIES tether_colour)
 
 # `tether bench colour` times the node against OpenCV's KCF; the Kalman step uses the filters
 # family's model library (linked by name: that folder is configured after this one).
-tether_add_cli_command(SOURCES cmd_bench_colour.cpp
+tether_add_cli_command(SOURCES cli/cmd_bench_colour.cpp
   LIBRARIES tether_otb tether_kalman_model opencv_tracking opencv_videoio opencv_imgproc)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cmd_bench_colour.cpp
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_bench_colour.cpp
   DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES COMPILE_DEFINITIONS TETHER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-tether_add_cli_command(SOURCES cmd_colour_model.cpp LIBRARIES tether_colour opencv_imgcodecs)
+tether_add_cli_command(SOURCES cli/cmd_colour_model.cpp LIBRARIES tether_colour opencv_imgcodecs)

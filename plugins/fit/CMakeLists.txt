@@ -3,28 +3,28 @@ find_package(Ceres REQUIRED)
 
 # Position tracks from CSV, ETH/UCY text and MCAP logs.
 add_library(tether_fit_data STATIC
-  csv_table.cpp track_data.cpp track_csv.cpp eth_trajectories.cpp track_log.cpp track_input.cpp)
-target_include_directories(tether_fit_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  lib/csv_table.cpp lib/track_data.cpp lib/track_csv.cpp lib/eth_trajectories.cpp lib/track_log.cpp lib/track_input.cpp)
+target_include_directories(tether_fit_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(tether_fit_data PUBLIC Eigen3::Eigen tether_mcap)
 
 # Maximum-likelihood fit of kalman_cv's q and R, its evaluation, and a simulator.
 add_library(tether_fit_kalman STATIC
-  kalman_fit.cpp kalman_evaluation.cpp chi_square.cpp cv_simulator.cpp plugin_defaults.cpp)
+  lib/kalman_fit.cpp lib/kalman_evaluation.cpp lib/chi_square.cpp lib/cv_simulator.cpp lib/plugin_defaults.cpp)
 target_link_libraries(tether_fit_kalman PUBLIC tether_fit_data tether_kalman_model tether::tether
   Ceres::ceres)
 
 
 # Plant identification and gain tuning for the controllers of plugins/control.
 add_library(tether_fit_gains STATIC
-  response_log.cpp response_mcap.cpp plant_model.cpp plant_simulator.cpp plant_identification.cpp
-  closed_loop.cpp gain_tuning.cpp)
+  lib/response_log.cpp lib/response_mcap.cpp lib/plant_model.cpp lib/plant_simulator.cpp lib/plant_identification.cpp
+  lib/closed_loop.cpp lib/gain_tuning.cpp)
 target_link_libraries(tether_fit_gains PUBLIC tether_fit_data tether_control_laws Ceres::ceres)
 
 # Reports with plots.
-add_library(tether_fit_report STATIC kalman_report.cpp gains_report.cpp)
+add_library(tether_fit_report STATIC lib/kalman_report.cpp lib/gains_report.cpp)
 target_link_libraries(tether_fit_report PUBLIC tether_fit_kalman tether_fit_gains tether_plot
   nlohmann_json::nlohmann_json fmt::fmt)
 
 tether_add_cli_command(
-  SOURCES cmd_fit.cpp cmd_fit_kalman.cpp cmd_fit_simulate.cpp cmd_fit_gains.cpp
+  SOURCES cli/cmd_fit.cpp cli/cmd_fit_kalman.cpp cli/cmd_fit_simulate.cpp cli/cmd_fit_gains.cpp
   LIBRARIES tether_fit_report)

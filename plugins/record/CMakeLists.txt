@@ -9,9 +9,9 @@ add_custom_command(OUTPUT ${record_schemas_cpp}
   COMMENT "Embedding JSON schemas for logs")
 
 add_library(tether_mcap STATIC
-  mcap_format.cpp mcap_writer.cpp mcap_reader.cpp base64.cpp schemas.cpp ${record_schemas_cpp}
-  message_codec.cpp image_codec.cpp packet_codec.cpp)
-target_include_directories(tether_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  lib/mcap_format.cpp lib/mcap_writer.cpp lib/mcap_reader.cpp lib/base64.cpp lib/schemas.cpp ${record_schemas_cpp}
+  lib/message_codec.cpp lib/image_codec.cpp lib/packet_codec.cpp)
+target_include_directories(tether_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(tether_mcap PUBLIC tether::tether nlohmann_json::nlohmann_json
   opencv_core opencv_imgcodecs opencv_imgproc)
 
@@ -24,7 +24,7 @@ if(ZSTD_INCLUDE_DIR AND ZSTD_LIBRARY)
   target_link_libraries(tether_mcap PRIVATE ${ZSTD_LIBRARY})
 endif()
 
-tether_add_plugin(tether_record SOURCES mcap_recorder.cpp mcap_player.cpp
+tether_add_plugin(tether_record SOURCES nodes/mcap_recorder.cpp nodes/mcap_player.cpp
   LIBRARIES tether_mcap spdlog::spdlog fmt::fmt)
 
-tether_add_cli_command(SOURCES cmd_log.cpp LIBRARIES tether_mcap)
+tether_add_cli_command(SOURCES cli/cmd_log.cpp LIBRARIES tether_mcap)
