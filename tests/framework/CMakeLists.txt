@@ -1,15 +1,41 @@
 tether_add_test(framework_test
   SOURCES test_nodes.cpp params_test.cpp packet_test.cpp graph_loader_test.cpp bad_graphs_test.cpp
-          runtime_test.cpp plugin_loader_test.cpp
+          runtime_test.cpp
   LIBRARIES spdlog::spdlog)
 target_include_directories(framework_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(framework_test tether_core_nodes)
 
-# Built outside the plugin folder: only the ABI test loads it.
+# The plugin loader, with test plugins built outside the plugin folder (never installed).
+tether_add_test(plugin_loader_test SOURCES plugin_loader_test.cpp LIBRARIES spdlog::spdlog)
+
 add_library(abi_mismatch_plugin MODULE abi_mismatch_plugin.cpp)
 target_link_libraries(abi_mismatch_plugin PRIVATE tether::tether)
 set_target_properties(abi_mismatch_plugin PROPERTIES PREFIX "lib"
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/abi_plugins)
-add_dependencies(framework_test abi_mismatch_plugin tether_core_nodes)
+
+# loader_test_plugin(TARGET FOLDER FILE NAME): lib<FILE>.so in tests/loader_plugins/<FOLDER>,
+# registering plugin NAME, linked like tether_add_plugin's.
+function(loader_test_plugin target folder file name)
+  add_library(${target} MODULE named_test_plugin.cpp)
+  target_link_libraries(${target} PRIVATE tether::tether)
+  target_link_options(${target} PRIVATE LINKER:--no-undefined)
+  target_compile_definitions(${target} PRIVATE TETHER_TEST_PLUGIN_NAME="${name}")
+  set_target_properties(${target} PROPERTIES PREFIX "lib" OUTPUT_NAME ${file}
+    CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/loader_plugins/${folder})
+  add_dependencies(plugin_loader_test ${target})
+endfunction()
+loader_test_plugin(loader_duplicate_first duplicate duplicate_first duplicate_node)
+loader_test_plugin(loader_duplicate_second duplicate duplicate_second duplicate_node)
+loader_test_plugin(loader_shadowing_pass_through shadow_name shadowing_pass_through pass_through)
+loader_test_plugin(loader_core_nodes_stand_in shadow_file tether_core_nodes core_nodes_stand_in)
+
+# A plain module, without --no-undefined on purpose: it links, and its load must fail.
+add_library(undefined_symbol_plugin MODULE undefined_symbol_plugin.cpp)
+target_link_libraries(undefined_symbol_plugin PRIVATE tether::tether)
+set_target_properties(undefined_symbol_plugin PROPERTIES PREFIX "lib"
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/loader_plugins/undefined)
+add_dependencies(plugin_loader_test abi_mismatch_plugin undefined_symbol_plugin tether_core_nodes)
 
 # The CLI end to end: exit codes, error output, signals.
 add_test(NAME cli.end_to_end COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tether_cli> ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,16 +1,68 @@
 #!/usr/bin/env bash
-# Installs tether into a temporary prefix, builds docs/examples/out_of_tree_plugin against it
-# with find_package(tether), and checks that the installed CLI loads and runs the plugin.
+# Installs tether into a temporary prefix, checks the installed files' RUNPATHs, builds
+# docs/examples/out_of_tree_plugin against it with find_package(tether), and checks that the
+# installed CLI loads and runs the plugin; a plugin with an undefined symbol must not link.
 set -euo pipefail
 build=$1
 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+# runpath FILE: its DT_RUNPATH, empty when it has none.
+runpath() { readelf -d "$1" | sed -n 's/.*(RUNPATH).*\[\(.*\)\]$/\1/p'; }
+# not_found FILE...: the libraries ldd cannot find, with the file each is missing for.
+not_found() { for f in "$@"; do env -u LD_LIBRARY_PATH ldd "$f" | sed -n "s|^|$f: |; /not found/p"; done; }
+
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
+
+# Installed plugins find libtether (in <prefix>/lib) by their own RUNPATH, the CLI by its own.
+plugins=("$work"/prefix/lib/tether/*.so)
+[ -f "${plugins[0]}" ] || fail "no plugins installed in $work/prefix/lib/tether"
+missing=$(not_found "${plugins[@]}" "$work/prefix/bin/tether")
+[ -z "$missing" ] || fail "libraries not found: $missing"
+for f in "${plugins[@]}"; do
+  [ "$(runpath "$f")" = '$ORIGIN/..' ] || fail "$f has RUNPATH '$(runpath "$f")', not \$ORIGIN/.."
+done
+[ "$(runpath "$work/prefix/bin/tether")" = '$ORIGIN/../lib' ] || fail "tether's RUNPATH"
+
 cmake -S "$src/docs/examples/out_of_tree_plugin" -B "$work/plugin" -G Ninja \
-  -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DTETHER_PLUGIN_INSTALL_DIR=lib/my_plugins >/dev/null
 cmake --build "$work/plugin" >/dev/null
 test -f "$work/plugin/plugins/libimage_brightness.so"
+
+# Installed elsewhere, an out-of-tree plugin finds the installed libtether by its RUNPATH.
+cmake --install "$work/plugin" --prefix "$work/plugin-prefix" >/dev/null
+oot="$work/plugin-prefix/lib/my_plugins/libimage_brightness.so"
+[ "$(runpath "$oot")" = "$work/prefix/lib" ] || fail "$oot has RUNPATH '$(runpath "$oot")'"
+missing=$(not_found "$oot")
+[ -z "$missing" ] || fail "libraries not found: $missing"
+
+# tether_add_plugin links with --no-undefined: a symbol nothing defines fails the build.
+mkdir -p "$work/undefined"
+cat > "$work/undefined/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.18)
+project(undefined_symbol CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(tether REQUIRED)
+tether_add_plugin(undefined_symbol SOURCES undefined_symbol.cpp)
+CMAKE
+cat > "$work/undefined/undefined_symbol.cpp" <<'CPP'
+#include <tether/plugin.hpp>
+int missing_on_purpose(int);
+class CallsIt : public tether::Node {
+ public:
+  void declare(tether::Spec&) override {}
+  void process(tether::Context&) override { missing_on_purpose(1); }
+};
+TETHER_PLUGIN(CallsIt, "calls_it")
+CPP
+cmake -S "$work/undefined" -B "$work/undefined/build" -G Ninja \
+  -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+if cmake --build "$work/undefined/build" > "$work/undefined/log" 2>&1; then
+  fail "a plugin with an undefined symbol linked"
+fi
+grep -q "undefined reference to .missing_on_purpose(int)" "$work/undefined/log" \
+  || fail "the link failed, but not on the undefined symbol: $(cat "$work/undefined/log")"
 export TETHER_PLUGIN_PATH="$work/plugin/plugins"
 "$work/prefix/bin/tether" inspect image_brightness | grep -q "min_level"
 cat > "$work/graph.yaml" <<'YAML'
