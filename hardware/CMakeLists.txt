@@ -1,7 +1,2 @@
-# One folder per driver; each folder with a CMakeLists.txt is built.
-file(GLOB drivers LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(dir ${drivers})
-  if(EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# One folder per driver (robots, cameras), each listed here with add_subdirectory(<driver>).
+# None is in the tree yet.

@@ -1,7 +1,17 @@
-# One folder per plugin family; each folder with a CMakeLists.txt is built.
-file(GLOB families LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(dir ${families})
-  if(EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# The plugin families, one folder each, listed here. A family that is more than nodes keeps its
+# static algorithm library in lib/ (that folder is the library's PUBLIC include directory), its
+# TETHER_PLUGIN nodes in nodes/ and its `tether` subcommands in cli/; a family of nodes only is
+# flat. Families use each other's libraries by target name, which CMake resolves once the
+# whole tree is read, so this order is no build order.
+add_subdirectory(colour)    # lib: tether_colour; nodes: colour_person_detector;
+                            # cli: colour-model, bench colour (uses video, filters)
+add_subdirectory(control)   # lib: tether_control_laws; nodes: pan_tilt_pd, base_rotation ...
+add_subdirectory(core)      # nodes: pass_through, null_sink, tick_source
+add_subdirectory(eval)      # lib: tether_eval; cli: eval (uses video, framework's tether_plot)
+add_subdirectory(filters)   # lib: tether_kalman_model; nodes: kalman_cv
+add_subdirectory(fit)       # lib: tether_fit_*; cli: fit (uses record, filters, control,
+                            # framework's tether_plot)
+add_subdirectory(record)    # lib: tether_mcap; nodes: mcap_recorder, mcap_player; cli: log
+add_subdirectory(sinks)     # nodes: overlay_video_writer, target_csv_writer
+add_subdirectory(sources)   # nodes: synthetic_person
+add_subdirectory(video)     # lib: tether_otb; nodes: video_source, otb_source

@@ -1,6 +1,6 @@
-# Colour face+shirt person detection (paper Sec. II-IV): algorithms in tether_colour, the node
-# in the colour_person_detector plugin, and the `tether colour-model` / `tether bench colour`
-# commands.
+# Colour face+shirt person detection (paper Sec. II-IV): algorithms in lib/ (tether_colour),
+# the node in nodes/ (the colour_person_detector plugin), and in cli/ the `tether colour-model`
+# and `tether bench colour` commands.
 add_library(tether_colour STATIC
   lib/rg_lut.cpp
   lib/binomial_smooth.cpp
@@ -21,11 +21,11 @@ target_compile_options(tether_colour PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3>)
 tether_add_plugin(colour_person_detector SOURCES nodes/colour_person_detector_plugin.cpp
   LIBRARIES tether_colour)
 
-# `tether bench colour` times the node against OpenCV's KCF; the Kalman step uses the filters
-# family's model library (linked by name: that folder is configured after this one).
-tether_add_cli_command(SOURCES cli/cmd_bench_colour.cpp
-  LIBRARIES tether_otb tether_kalman_model opencv_tracking opencv_videoio opencv_imgproc)
+# `tether bench colour` times the node against OpenCV's KCF on video and OTB sequences (video
+# family: tether_otb); its Kalman step is the filters family's tether_kalman_model.
+tether_add_cli_command(SOURCES cli/cmd_bench_colour.cpp cli/cmd_colour_model.cpp
+  LIBRARIES tether_colour tether_otb tether_kalman_model opencv_tracking opencv_videoio
+            opencv_imgproc opencv_imgcodecs)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_bench_colour.cpp
   DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES COMPILE_DEFINITIONS TETHER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-tether_add_cli_command(SOURCES cli/cmd_colour_model.cpp LIBRARIES tether_colour opencv_imgcodecs)

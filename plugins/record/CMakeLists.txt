@@ -1,5 +1,6 @@
-# Recording and replay: MCAP writer/reader (tether_mcap), message codecs, the mcap_recorder and
-# mcap_player nodes, and `tether log info`.
+# Recording and replay: in lib/ the MCAP writer/reader and message codecs (tether_mcap, shared
+# with `tether fit`), in nodes/ the mcap_recorder and mcap_player nodes, in cli/ `tether log`.
+# The JSON schemas the logs carry are in schemas/, embedded at build time.
 file(GLOB record_schema_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/schemas/*/*.json)
 set(record_schemas_cpp ${CMAKE_CURRENT_BINARY_DIR}/schemas_embedded.cpp)
 add_custom_command(OUTPUT ${record_schemas_cpp}
@@ -9,8 +10,8 @@ add_custom_command(OUTPUT ${record_schemas_cpp}
   COMMENT "Embedding JSON schemas for logs")
 
 add_library(tether_mcap STATIC
-  lib/mcap_format.cpp lib/mcap_writer.cpp lib/mcap_reader.cpp lib/base64.cpp lib/schemas.cpp ${record_schemas_cpp}
-  lib/message_codec.cpp lib/image_codec.cpp lib/packet_codec.cpp)
+  lib/mcap_format.cpp lib/mcap_writer.cpp lib/mcap_reader.cpp lib/base64.cpp lib/schemas.cpp
+  ${record_schemas_cpp} lib/message_codec.cpp lib/image_codec.cpp lib/packet_codec.cpp)
 target_include_directories(tether_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(tether_mcap PUBLIC tether::tether nlohmann_json::nlohmann_json
   opencv_core opencv_imgcodecs opencv_imgproc)
