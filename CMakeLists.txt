@@ -50,12 +50,11 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
 
-# The CLI is assembled last, from the commands every folder contributed.
-get_property(cli_sources GLOBAL PROPERTY TETHER_CLI_SOURCES)
-get_property(cli_libs GLOBAL PROPERTY TETHER_CLI_LIBRARIES)
-add_executable(tether_cli ${cli_sources})
+# The `tether` executable: main.cpp and the subcommands (tether_add_cli_command) of the
+# framework and of the families, in the order `tether --help` lists them. Plugins that it loads
+# at start-up may add more (tether/cli.hpp).
+add_executable(tether_cli framework/tools/main.cpp)
 set_target_properties(tether_cli PROPERTIES OUTPUT_NAME tether)
-target_include_directories(tether_cli PRIVATE ${PROJECT_SOURCE_DIR}/framework/tools)
-target_link_libraries(tether_cli PRIVATE tether::tether CLI11::CLI11 spdlog::spdlog fmt::fmt
-  nlohmann_json::nlohmann_json ${cli_libs})
+target_link_libraries(tether_cli PRIVATE tether::tether CLI11::CLI11 spdlog::spdlog
+  tether_tools_cli tether_colour_cli tether_eval_cli tether_fit_cli tether_record_cli)
 install(TARGETS tether_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -42,13 +42,22 @@ function(tether_add_plugin name)
   endif()
 endfunction()
 
-# tether_add_cli_command(SOURCES a.cpp [LIBRARIES libs...]): adds subcommand sources to the
-# `tether` executable (in-tree only). Sources use TETHER_CLI_COMMAND from cli_command.hpp.
-function(tether_add_cli_command)
+# tether_add_cli_command(<name> SOURCES a.cpp [b.cpp] [LIBRARIES libs...])
+# Subcommands of the `tether` CLI, written with TETHER_CLI_COMMAND from <tether/cli.hpp>. Out
+# of tree, <name> is a plugin shared object (tether_add_plugin, plus CLI11): `tether` loads it
+# from TETHER_PLUGIN_PATH like any plugin, before it parses its command line, and lists its
+# subcommands. In the tether tree, <name> is an object library that the top-level
+# CMakeLists.txt links into the executable.
+function(tether_add_cli_command name)
   cmake_parse_arguments(C "" "" "SOURCES;LIBRARIES" ${ARGN})
-  foreach(s ${C_SOURCES})
-    get_filename_component(abs ${s} ABSOLUTE)
-    set_property(GLOBAL APPEND PROPERTY TETHER_CLI_SOURCES ${abs})
-  endforeach()
-  set_property(GLOBAL APPEND PROPERTY TETHER_CLI_LIBRARIES ${C_LIBRARIES})
+  if(NOT TARGET CLI11::CLI11)
+    find_package(CLI11 REQUIRED)
+  endif()
+  get_target_property(tether_imported tether::tether IMPORTED)
+  if(tether_imported)
+    tether_add_plugin(${name} SOURCES ${C_SOURCES} LIBRARIES CLI11::CLI11 ${C_LIBRARIES})
+  else()
+    add_library(${name} OBJECT ${C_SOURCES})
+    target_link_libraries(${name} PRIVATE tether::tether CLI11::CLI11 ${C_LIBRARIES})
+  endif()
 endfunction()

@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "bench_nodes.hpp"
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "tether/runtime.hpp"
 
 namespace tether::cli {

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "tether/graph.hpp"
 #include "tether/runtime.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <iostream>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "tether/graph.hpp"
 
 namespace tether::cli {

@@ -1,44 +1,47 @@
 // tether: run, check, inspect and benchmark graphs. Subcommands register themselves
-// (cli_command.hpp); this file only sets up logging and dispatches.
+// (tether/cli.hpp): the in-tree ones are compiled in, plugins may add more. This file only
+// sets up logging, loads the plugins and dispatches.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "cli_command.hpp"
+#include <cstring>
+
+#include "tether/cli.hpp"
 #include "tether/registry.hpp"
 #include "tether/version.hpp"
 
-namespace tether::cli {
+namespace {
 
-std::vector<CommandSetup>& registered_commands() {
-  static std::vector<CommandSetup> commands;
-  return commands;
+spdlog::level::level_enum log_level(int verbose, int quiet) {
+  if (quiet) return spdlog::level::err;
+  if (verbose >= 2) return spdlog::level::trace;
+  if (verbose == 1) return spdlog::level::debug;
+  return spdlog::level::info;
 }
 
-CommandRegistrar::CommandRegistrar(CommandSetup setup) {
-  registered_commands().push_back(std::move(setup));
+// The -v/-q flags, read before CLI11 parses the command line so that loading the plugins (which
+// may add subcommands) logs at the level asked for. CLI11 sets the final level after parsing.
+spdlog::level::level_enum early_log_level(int argc, char** argv) {
+  int verbose = 0, quiet = 0;
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    if (std::strcmp(a, "--") == 0) break;
+    if (std::strcmp(a, "--verbose") == 0) ++verbose;
+    else if (std::strcmp(a, "--quiet") == 0) ++quiet;
+    else if (a[0] == '-' && a[1] != '-' && a[1] != '\0' && std::strspn(a + 1, "vq") == std::strlen(a + 1)) {
+      for (const char* c = a + 1; *c; ++c) (*c == 'v' ? verbose : quiet) += 1;
+    }
+  }
+  return log_level(verbose, quiet);
 }
 
-struct ExitRequest {
-  int code;
-};
-
-void fail(int exit_code) { throw ExitRequest{exit_code}; }
-
-void load_plugins() {
-  auto& reg = PluginRegistry::global();
-  reg.load_default();
-  static bool reported = false;
-  if (reported) return;
-  reported = true;
-  for (const auto& e : reg.errors()) spdlog::warn("{}: {}", e.file, e.message);
-}
-
-}  // namespace tether::cli
+}  // namespace
 
 int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("tether");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  spdlog::set_level(early_log_level(argc, argv));
 
   CLI::App app{"tether: dataflow runtime for person-following robots"};
   app.set_version_flag("--version", std::string("tether ") + TETHER_VERSION + " (ABI " +
@@ -48,19 +51,34 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "only errors");
   app.require_subcommand(1);
   app.fallthrough();  // -v/-q also after the subcommand
-  app.parse_complete_callback([&] {
-    if (quiet) spdlog::set_level(spdlog::level::err);
-    else if (verbose >= 2) spdlog::set_level(spdlog::level::trace);
-    else if (verbose == 1) spdlog::set_level(spdlog::level::debug);
-    else spdlog::set_level(spdlog::level::info);
-  });
-  for (auto& setup : tether::cli::registered_commands()) setup(app);
+  app.parse_complete_callback([&] { spdlog::set_level(log_level(verbose, quiet)); });
+
+  // Plugins load once, here: their TETHER_CLI_COMMANDs join the executable's own. Load errors
+  // are reported by the commands that use plugins (cli::load_plugins) or when parsing fails.
+  auto& plugins = tether::PluginRegistry::global();
+  plugins.load_default();
+  for (const auto& command : tether::cli::registered_commands()) {
+    if (command.cli11_version != CLI11_VERSION) {
+      spdlog::warn("{}: its subcommands were built against CLI11 {}, tether against CLI11 {}; "
+                   "rebuild it against this tether's CLI11",
+                   command.library, command.cli11_version, CLI11_VERSION);
+      continue;
+    }
+    try {
+      command.setup(app);
+    } catch (const CLI::Error& e) {
+      spdlog::warn("{}: subcommand not added: {}", command.library, e.what());
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; any usage error is bad input, exit code 2 like the rest
     // (CLI11's own codes, 105 and up, mean nothing to scripts).
-    return app.exit(e) == 0 ? 0 : 2;
+    const int code = app.exit(e);
+    if (code != 0) tether::cli::load_plugins();  // a plugin that failed to load lacks its commands
+    return code == 0 ? 0 : 2;
   } catch (const tether::cli::ExitRequest& r) {
     return r.code;
   } catch (const std::exception& e) {

@@ -23,9 +23,9 @@ tether_add_plugin(colour_person_detector SOURCES nodes/colour_person_detector_pl
 
 # `tether bench colour` times the node against OpenCV's KCF on video and OTB sequences (video
 # family: tether_otb); its Kalman step is the filters family's tether_kalman_model.
-tether_add_cli_command(SOURCES cli/cmd_bench_colour.cpp cli/cmd_colour_model.cpp
+tether_add_cli_command(tether_colour_cli
+  SOURCES cli/cmd_bench_colour.cpp cli/cmd_colour_model.cpp
   LIBRARIES tether_colour tether_otb tether_kalman_model opencv_tracking opencv_videoio
-            opencv_imgproc opencv_imgcodecs)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/cmd_bench_colour.cpp
-  DIRECTORY ${PROJECT_SOURCE_DIR}
+            opencv_imgproc opencv_imgcodecs spdlog::spdlog nlohmann_json::nlohmann_json)
+set_source_files_properties(cli/cmd_bench_colour.cpp
   PROPERTIES COMPILE_DEFINITIONS TETHER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

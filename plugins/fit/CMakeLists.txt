@@ -29,6 +29,6 @@ add_library(tether_fit_report STATIC lib/kalman_report.cpp lib/gains_report.cpp)
 target_link_libraries(tether_fit_report PUBLIC tether_fit_kalman tether_fit_gains tether_plot
   nlohmann_json::nlohmann_json fmt::fmt)
 
-tether_add_cli_command(
+tether_add_cli_command(tether_fit_cli
   SOURCES cli/cmd_fit.cpp cli/cmd_fit_kalman.cpp cli/cmd_fit_simulate.cpp cli/cmd_fit_gains.cpp
   LIBRARIES tether_fit_report)

@@ -28,4 +28,5 @@ endif()
 tether_add_plugin(tether_record SOURCES nodes/mcap_recorder.cpp nodes/mcap_player.cpp
   LIBRARIES tether_mcap spdlog::spdlog fmt::fmt)
 
-tether_add_cli_command(SOURCES cli/cmd_log.cpp LIBRARIES tether_mcap)
+tether_add_cli_command(tether_record_cli SOURCES cli/cmd_log.cpp
+  LIBRARIES tether_mcap fmt::fmt nlohmann_json::nlohmann_json)

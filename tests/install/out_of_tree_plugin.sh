@@ -78,4 +78,14 @@ edges:
 YAML
 "$work/prefix/bin/tether" run "$work/graph.yaml" --deterministic 2>&1 | tee "$work/log" | tail -n 3
 grep -q "sink: 5 messages" "$work/log"
-echo "out-of-tree plugin built against the installed tether and ran"
+# The package's subcommand, from its own shared object: `tether` loads it before parsing, lists
+# it in --help and runs it.
+test -f "$work/plugin/plugins/libhello_brightness.so"
+"$work/prefix/bin/tether" --help > "$work/help"
+grep -q "hello-brightness" "$work/help" || { echo "FAIL: --help lacks hello-brightness"; exit 1; }
+"$work/prefix/bin/tether" hello-brightness --min-level 50 > "$work/hello"
+grep -q "^hello from image_brightness (.*libimage_brightness.so): .* at least 50$" "$work/hello" \
+  || { echo "FAIL: hello-brightness printed: $(cat "$work/hello")"; exit 1; }
+set +e; "$work/prefix/bin/tether" hello-brightness --min-level 300 > /dev/null 2>&1; rc=$?; set -e
+[ $rc -eq 2 ] || { echo "FAIL: hello-brightness --min-level 300 exited $rc, not 2"; exit 1; }
+echo "out-of-tree plugin and subcommand built against the installed tether and ran"

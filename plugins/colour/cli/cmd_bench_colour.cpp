@@ -16,7 +16,7 @@
 #include <tether/registry.hpp>
 #include <tether/types.hpp>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "kalman_cv_model.hpp"
 #include "otb_sequence.hpp"
 

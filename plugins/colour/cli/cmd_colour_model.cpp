@@ -10,7 +10,7 @@
 #include <sstream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "gaussian_colour_model.hpp"
 #include "model_fitting.hpp"
 

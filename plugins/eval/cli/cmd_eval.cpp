@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "opencv_baseline.hpp"
 #include "otb_sequence.hpp"
 #include "plot.hpp"

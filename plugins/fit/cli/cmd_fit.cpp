@@ -1,5 +1,5 @@
 // `tether fit`: tune a follower from its own logs (Kalman noise, controller gains).
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "fit_commands.hpp"
 
 TETHER_CLI_COMMAND([](CLI::App& app) {

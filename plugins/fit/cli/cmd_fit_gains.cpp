@@ -9,7 +9,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "control_laws.hpp"
 #include "fit_commands.hpp"
 #include "gain_tuning.hpp"

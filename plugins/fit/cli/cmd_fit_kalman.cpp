@@ -7,7 +7,7 @@
 #include <future>
 #include <iostream>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "fit_commands.hpp"
 #include "kalman_report.hpp"
 #include "plugin_defaults.hpp"

@@ -2,7 +2,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "cv_simulator.hpp"
 #include "plant_identification.hpp"
 #include "plant_simulator.hpp"

@@ -6,7 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "cli_command.hpp"
+#include "tether/cli.hpp"
 #include "mcap_reader.hpp"
 #include "packet_codec.hpp"
 
