@@ -55,6 +55,6 @@ endif()
 # at start-up may add more (tether/cli.hpp).
 add_executable(tether_cli framework/tools/main.cpp)
 set_target_properties(tether_cli PROPERTIES OUTPUT_NAME tether)
-target_link_libraries(tether_cli PRIVATE tether::tether CLI11::CLI11 spdlog::spdlog
+target_link_libraries(tether_cli PRIVATE tether::tether tether::msgs CLI11::CLI11 spdlog::spdlog
   tether_tools_cli tether_colour_cli tether_eval_cli tether_fit_cli tether_record_cli)
 install(TARGETS tether_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,6 +1,7 @@
 configure_file(include/tether/version.hpp.in ${CMAKE_BINARY_DIR}/include/tether/version.hpp @ONLY)
 
 add_library(tether SHARED
+  core/config_value.cpp
   core/diagnostics.cpp
   core/params.cpp
   core/spec.cpp
@@ -16,6 +17,7 @@ add_library(tether SHARED
   core/deterministic_scheduler.cpp
   core/realtime_scheduler.cpp
   core/runtime.cpp
+  core/testing.cpp
 )
 add_library(tether::tether ALIAS tether)
 target_include_directories(tether PUBLIC
@@ -23,10 +25,11 @@ target_include_directories(tether PUBLIC
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tether
-  PUBLIC opencv_core Eigen3::Eigen yaml-cpp Threads::Threads
-  PRIVATE spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
+  PUBLIC Threads::Threads
+  PRIVATE yaml-cpp spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS})
 set_target_properties(tether PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${TETHER_ABI_VERSION})
 
+add_subdirectory(msgs)
 add_subdirectory(tools)
 
 # Install: library, headers, CMake package for out-of-tree plugins.

@@ -11,7 +11,7 @@ function(tether_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${TETHER_TEST_COMMON_DIR})
-  target_link_libraries(${name} PRIVATE tether::tether GTest::gtest GTest::gtest_main ${T_LIBRARIES})
+  target_link_libraries(${name} PRIVATE tether::tether tether::msgs GTest::gtest GTest::gtest_main ${T_LIBRARIES})
   target_compile_definitions(${name} PRIVATE
     TETHER_SHARED_DATA="${TETHER_SHARED_DATA}"
     TETHER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -25,6 +25,7 @@ EdgeQueue::EdgeQueue(QueuePolicy policy, size_t depth, bool bounded)
   // Unbounded queues are lossless whatever the policy, except keep-latest, which is a value.
   if (!bounded_ && policy_ != QueuePolicy::KeepLatest) cap_ = 16;
   ring_.resize(cap_);
+  capacity_.store(cap_, std::memory_order_relaxed);
 }
 
 void EdgeQueue::grow() {
@@ -33,6 +34,7 @@ void EdgeQueue::grow() {
   ring_.swap(bigger);
   head_ = 0;
   cap_ = ring_.size();
+  capacity_.store(cap_, std::memory_order_relaxed);
 }
 
 void EdgeQueue::push(Packet p, const std::atomic<bool>& abort) {
@@ -45,6 +47,7 @@ void EdgeQueue::push(Packet p, const std::atomic<bool>& abort) {
           ring_[head_] = Packet();
           head_ = (head_ + 1) % cap_;
           --count_;
+          depth_.store(count_, std::memory_order_relaxed);
           dropped.fetch_add(1, std::memory_order_relaxed);
         } else if (!bounded_) {
           grow();
@@ -53,6 +56,7 @@ void EdgeQueue::push(Packet p, const std::atomic<bool>& abort) {
       if (count_ < cap_) {
         ring_[(head_ + count_) % cap_] = std::move(p);
         ++count_;
+        depth_.store(count_, std::memory_order_relaxed);
         if (count_ > max_depth) max_depth = count_;
         delivered.fetch_add(1, std::memory_order_relaxed);
         break;
@@ -89,6 +93,7 @@ bool EdgeQueue::pop(Packet& out) {
     out = std::move(ring_[head_]);
     head_ = (head_ + 1) % cap_;
     --count_;
+    depth_.store(count_, std::memory_order_relaxed);
   }
   if (bounded_ && policy_ == QueuePolicy::Block) space_.notify();  // only a blocking producer waits
   return true;
@@ -104,9 +109,5 @@ bool EdgeQueue::drained() {
   return closed_ && count_ == 0;
 }
 
-size_t EdgeQueue::size() {
-  Guard lock(m_, bounded_);
-  return count_;
-}
 
 }  // namespace tether::detail

@@ -27,8 +27,9 @@ class EdgeQueue {
   void pop_discard(bool count_as_drop);
   bool drained();  ///< closed and empty: nothing will ever arrive
 
-  size_t size();
-  size_t capacity() const { return cap_; }
+  /// Readable from any thread (the supervisor's watchdog), without the queue's lock.
+  size_t size() const { return depth_.load(std::memory_order_relaxed); }
+  size_t capacity() const { return capacity_.load(std::memory_order_relaxed); }
 
   Notifier* consumer = nullptr;  ///< woken on push and close
   std::atomic<int64_t> blocked_since{0};  ///< producer waiting for room since (0: not)
@@ -44,6 +45,7 @@ class EdgeQueue {
   QueuePolicy policy_;
   bool bounded_;
   bool closed_ = false;
+  std::atomic<size_t> depth_{0}, capacity_{0};  ///< copies of count_ and cap_ for other threads
   Notifier space_;  ///< producer waits here for room
 };
 

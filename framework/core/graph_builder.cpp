@@ -4,15 +4,22 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <unordered_set>
 
+#include "graph_build.hpp"
 #include "tether/graph.hpp"
 
 namespace tether {
 
 int Graph::find(const std::string& name) const {
-  for (size_t i = 0; i < nodes.size(); ++i)
-    if (nodes[i].desc.name == name) return static_cast<int>(i);
-  return -1;
+  if (indexed_ > nodes.size()) {  // nodes were removed: index them again
+    index_.clear();
+    indexed_ = 0;
+  }
+  for (; indexed_ < nodes.size(); ++indexed_)  // nodes are appended: index the new ones
+    index_.emplace(nodes[indexed_].desc.name, static_cast<int>(indexed_));
+  auto it = index_.find(name);
+  return it == index_.end() ? -1 : it->second;
 }
 
 Node* Graph::node(const std::string& name) const {
@@ -24,58 +31,6 @@ namespace {
 
 std::string where_str(const Location& l) {
   return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
-}
-
-/// Converts a YAML value to the declared parameter type; "" on success.
-std::string convert_param(const YAML::Node& v, const ParamSpec& spec, ParamValue& out) {
-  const std::string expect = std::string("expects ") + to_string(spec.type);
-  auto shown = [&]() -> std::string {
-    if (v.IsScalar()) return "'" + v.Scalar() + "'";
-    if (v.IsSequence()) return "a list";
-    if (v.IsMap()) return "a map";
-    return "nothing";
-  };
-  switch (spec.type) {
-    case ParamType::Bool: {
-      bool b;
-      if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) return expect + ", got " + shown();
-      out = b;
-      return "";
-    }
-    case ParamType::Int: {
-      long long i;
-      if (!v.IsScalar() || !YAML::convert<long long>::decode(v, i))
-        return expect + " (a whole number), got " + shown();
-      out = static_cast<int64_t>(i);
-      return "";
-    }
-    case ParamType::Double: {
-      double d;
-      if (!v.IsScalar() || !YAML::convert<double>::decode(v, d) || v.Scalar() == "true" ||
-          v.Scalar() == "false")
-        return expect + " (a number), got " + shown();
-      out = d;
-      return "";
-    }
-    case ParamType::String:
-      if (!v.IsScalar()) return expect + ", got " + shown();
-      out = v.Scalar();
-      return "";
-    case ParamType::DoubleList: {
-      std::vector<double> list;
-      if (!v.IsSequence()) return expect + " such as [1, 2.5], got " + shown();
-      for (const auto& e : v) {
-        double d;
-        if (!e.IsScalar() || !YAML::convert<double>::decode(e, d))
-          return expect + "; element " + (e.IsScalar() ? "'" + e.Scalar() + "'" : "?") +
-                 " is not a number";
-        list.push_back(d);
-      }
-      out = list;
-      return "";
-    }
-  }
-  return "unsupported parameter type";
 }
 
 std::string ports_list(const std::deque<PortSpec>& ports) {
@@ -92,8 +47,10 @@ std::vector<std::string> port_names(const std::deque<PortSpec>& ports) {
 
 }  // namespace
 
+namespace detail {
+
 std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& registry,
-                                   Diagnostics& diags) {
+                                   Diagnostics& diags, bool allow_unconnected) {
   auto g = std::make_unique<Graph>();
   size_t errors_before = diags.items().size();
   std::vector<int> desc_to_node(desc.nodes.size(), -1);
@@ -114,9 +71,14 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
     }
     GraphNode gn;
     gn.desc = nd;
+    const PluginInfo* info = registry.find(nd.plugin);
+    auto create = info->create;
+    gn.create = [create] { return std::unique_ptr<Node>(static_cast<Node*>(create())); };
+    gn.spec = Spec(&gn.desc.params);
     try {
-      gn.node = registry.create(nd.plugin);
+      gn.node = gn.create();
       gn.node->declare(gn.spec);
+      gn.spec.clear_config();  // the configuration moves with gn below
     } catch (const std::exception& e) {
       diags.error(nd.where, "node '" + nd.name + "': plugin '" + nd.plugin +
                                 "' failed to declare itself: " + e.what());
@@ -136,8 +98,7 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
         continue;
       }
       ParamValue v;
-      std::string err = convert_param(value, *ps, v);
-      if (err.empty()) err = ps->check(v);
+      std::string err = ps->parse(value, v);
       if (!err.empty()) {
         diags.error(loc, "node '" + nd.name + "': parameter '" + pname + "' " + err);
         continue;
@@ -160,7 +121,11 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
   std::vector<int> input_edge_count;
   std::map<std::pair<int, int>, const EdgeDesc*> input_taken;
   std::vector<std::string> node_names;
-  for (const auto& n : desc.nodes) node_names.push_back(n.name);
+  std::unordered_set<std::string> known_names;
+  for (const auto& n : desc.nodes) {
+    node_names.push_back(n.name);
+    known_names.insert(n.name);
+  }
   // Inputs that some edge names, even one that failed: not also reported as unconnected.
   std::set<std::pair<std::string, std::string>> named_inputs;
   for (const auto& ed : desc.edges) named_inputs.insert({ed.to_node, ed.to_port});
@@ -168,8 +133,8 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
     std::string label = "edge '" + ed.from_node + "." + ed.from_port + " -> " + ed.to_node + "." +
                         ed.to_port + "'";
     int from = g->find(ed.from_node), to = g->find(ed.to_node);
-    bool known_from = std::find(node_names.begin(), node_names.end(), ed.from_node) != node_names.end();
-    bool known_to = std::find(node_names.begin(), node_names.end(), ed.to_node) != node_names.end();
+    bool known_from = known_names.count(ed.from_node) != 0;
+    bool known_to = known_names.count(ed.to_node) != 0;
     if (!known_from)
       diags.error(ed.where, label + ": no node named '" + ed.from_node + "'" +
                                 did_you_mean(ed.from_node, node_names));
@@ -229,7 +194,7 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
       const auto& port = gn.spec.inputs()[p];
       bool connected = input_taken.count({static_cast<int>(n), static_cast<int>(p)}) != 0 ||
                        named_inputs.count({gn.desc.name, port.name}) != 0;
-      if (port.required && !connected)
+      if (port.required && !connected && !allow_unconnected)
         diags.error(gn.desc.where, "node '" + gn.desc.name + "': required input '" + port.name +
                                        "' (" + port.type + ") is not connected; add an edge " +
                                        "'SOMENODE.OUTPUT -> " + gn.desc.name + "." + port.name + "'");
@@ -329,6 +294,13 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
 
   if (diags.items().size() != errors_before) return nullptr;
   return g;
+}
+
+}  // namespace detail
+
+std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& registry,
+                                   Diagnostics& diags) {
+  return detail::build_graph(desc, registry, diags, false);
 }
 
 std::unique_ptr<Graph> load_graph(const std::string& path, const std::vector<std::string>& overrides,

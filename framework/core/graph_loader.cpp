@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <set>
+#include <unordered_map>
 
 #include "tether/graph.hpp"
+#include "yaml_value.hpp"
 
 namespace fs = std::filesystem;
 
@@ -49,6 +51,34 @@ Location at(const std::string& file, const YAML::Node& n) {
   YAML::Mark m = n.Mark();
   if (m.line < 0) return {file, 0, 0};
   return {file, m.line + 1, m.column + 1};
+}
+
+/// `${graph_dir}` in a parameter names the folder of the file that sets it.
+ConfigValue expand_graph_dir(const ConfigValue& v, const std::string& dir) {
+  static const std::string key = "${graph_dir}";
+  if (v.is_scalar()) {
+    std::string t = v.text();
+    for (size_t at = t.find(key); at != std::string::npos; at = t.find(key, at + dir.size()))
+      t.replace(at, key.size(), dir);
+    return ConfigValue(t);
+  }
+  if (v.is_list()) {
+    std::vector<ConfigValue> items;
+    for (const auto& e : v.items()) items.push_back(expand_graph_dir(e, dir));
+    return ConfigValue::list(std::move(items));
+  }
+  if (v.is_map()) {
+    std::vector<std::pair<std::string, ConfigValue>> entries;
+    for (const auto& [k, e] : v.entries()) entries.emplace_back(k, expand_graph_dir(e, dir));
+    return ConfigValue::map(std::move(entries));
+  }
+  return v;
+}
+
+std::string folder_of(const std::string& file) {
+  std::error_code ec;
+  fs::path dir = fs::absolute(fs::path(file).parent_path(), ec);
+  return (ec ? fs::path(file).parent_path() : dir.lexically_normal()).string();
 }
 
 std::string trim(std::string s) {
@@ -171,9 +201,10 @@ class Loader {
             diags_.error(at(file, f.second), "'params' of node '" + n.name + "' is a map");
             continue;
           }
+          const std::string dir = folder_of(file);
           for (const auto& p : f.second) {
             auto pname = p.first.as<std::string>();
-            n.params[pname] = p.second;
+            n.params[pname] = expand_graph_dir(detail::from_yaml(p.second), dir);
             n.param_locations[pname] = at(file, p.first);
           }
         } else {
@@ -186,16 +217,14 @@ class Loader {
                                   "(`tether plugins` lists them)");
         continue;
       }
-      bool dup = false;
-      for (const auto& other : out.nodes) {
-        if (other.name == n.name) {
-          diags_.error(n.where, "node '" + n.name + "' is defined twice; first at " +
-                                    other.where.file + ":" + std::to_string(other.where.line) +
-                                    ":" + std::to_string(other.where.column));
-          dup = true;
-        }
+      auto [first, fresh] = node_index_.emplace(n.name, out.nodes.size());
+      if (!fresh) {
+        const Location& w = out.nodes[first->second].where;
+        diags_.error(n.where, "node '" + n.name + "' is defined twice; first at " + w.file + ":" +
+                                  std::to_string(w.line) + ":" + std::to_string(w.column));
+        continue;
       }
-      if (!dup) out.nodes.push_back(std::move(n));
+      out.nodes.push_back(std::move(n));
     }
   }
 
@@ -277,6 +306,7 @@ class Loader {
  private:
   Diagnostics& diags_;
   std::set<std::string> active_;
+  std::unordered_map<std::string, size_t> node_index_;
 };
 
 }  // namespace
@@ -313,12 +343,7 @@ void apply_override(GraphDesc& g, const std::string& assignment, Diagnostics& di
   std::string value = assignment.substr(eq + 1);
   for (auto& n : g.nodes) {
     if (n.name != node) continue;
-    try {
-      n.params[param] = YAML::Load(value);
-    } catch (const YAML::Exception&) {
-      n.params[param] = YAML::Node(value);
-    }
-    if (n.params[param].IsNull()) n.params[param] = YAML::Node(value);
+    n.params[param] = expand_graph_dir(ConfigValue::parse_yaml(value), folder_of(g.file));
     n.param_locations[param] = where;
     return;
   }

@@ -1,6 +1,7 @@
 #include "node_runner.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace tether::detail {
 
@@ -25,14 +26,67 @@ void RunShared::wake_all() {
     for (EdgeQueue* q : queues) q->wake_producer();
 }
 
-NodeRunner::NodeRunner(GraphNode& node, RunShared& s)
+NodeRunner::NodeRunner(GraphNode& node, Spec& sp, RunShared& s)
     : gn(node),
       shared(s),
-      inputs(node.spec.inputs().size(), nullptr),
-      outputs(node.spec.outputs().size()),
-      ctx_(node.desc.name, this, node.spec.inputs().size(), node.spec.outputs().size()),
-      latest_(node.spec.inputs().size()) {
-  is_source = node.spec.is_source();
+      inputs(sp.inputs().size(), nullptr),
+      outputs(sp.outputs().size()),
+      spec(sp),
+      ctx_(node.desc.name, this, sp.inputs().size(), sp.outputs().size(), s.deterministic),
+      current_(node.params),
+      latest_(sp.inputs().size()) {
+  is_source = sp.is_source();
+  measure_latency = sp.outputs().empty() && !s.deterministic;
+}
+
+void NodeRunner::queue_change(const std::string& param, ParamValue value) {
+  std::lock_guard<std::mutex> lock(param_mutex_);
+  pending_.emplace_back(param, std::move(value));
+  has_pending_.store(true, std::memory_order_release);
+}
+
+void NodeRunner::apply_pending() {
+  std::vector<std::pair<std::string, ParamValue>> changes;
+  {
+    std::lock_guard<std::mutex> lock(param_mutex_);
+    changes.swap(pending_);
+    has_pending_.store(false, std::memory_order_release);
+  }
+  if (changes.empty()) return;
+  std::vector<const ParamSpec*> changed;
+  for (auto& [name, value] : changes) {
+    const ParamSpec* ps = spec.find_param(name);
+    if (!ps) continue;  // checked against the declaration when queued
+    if (ps->bind) ps->bind(value);
+    {
+      std::lock_guard<std::mutex> lock(param_mutex_);
+      current_.set(name, value);
+    }
+    if (std::find(changed.begin(), changed.end(), ps) == changed.end()) changed.push_back(ps);
+  }
+  for (const ParamSpec* ps : changed) {
+    try {
+      if (ps->on_change) ps->on_change();
+    } catch (const std::exception& e) {
+      shared.fail(gn.desc.name, "changing parameter '" + ps->name + "': " + e.what());
+      return;
+    }
+    if (on_applied) {
+      ParamValue v;
+      {
+        std::lock_guard<std::mutex> lock(param_mutex_);
+        v = current_.raw(ps->name);
+      }
+      on_applied(gn.desc.name, ps->name, v);
+    }
+  }
+}
+
+std::vector<ParamState> NodeRunner::current_params() const {
+  std::vector<ParamState> out;
+  std::lock_guard<std::mutex> lock(param_mutex_);
+  for (const auto& ps : spec.params()) out.push_back({ps, current_.raw(ps.name)});
+  return out;
 }
 
 void NodeRunner::emit(int output, Packet p) {
@@ -58,7 +112,15 @@ void NodeRunner::finish() {
 }
 
 void NodeRunner::run_process() {
+  // Real-time runs take changes between two calls; deterministic ones at a round boundary.
+  if (!shared.deterministic && has_pending()) {
+    apply_pending();
+    if (shared.abort.load()) return;
+  }
   int64_t t0 = now_ns();
+  // Only stamps on the steady clock make a latency (replayed logs keep their recorded times).
+  if (measure_latency && t0 >= ctx_.stamp_ns() && t0 - ctx_.stamp_ns() < 3'600'000'000'000)
+    latency.add(t0 - ctx_.stamp_ns());
   busy_since.store(t0, std::memory_order_relaxed);
   try {
     gn.node->process(ctx_);
@@ -69,10 +131,10 @@ void NodeRunner::run_process() {
   }
   int64_t t1 = now_ns();
   busy_since.store(0, std::memory_order_relaxed);
-  durations_ns.push_back(t1 - t0);
+  durations.add(t1 - t0);
   if (shared.tracing && shared.trace_count.fetch_add(1, std::memory_order_relaxed) < shared.trace_limit)
     trace.push_back({t0, t1 - t0, thread});
-  for (int p : trigger_ports_) ctx_.inputs()[p] = Packet();  // release the payloads now
+  for (int p : trigger_ports_) ctx_.in_[p] = Packet();  // release the payloads now
 }
 
 void NodeRunner::fire_source() {
@@ -89,12 +151,12 @@ NodeRunner::Inputs NodeRunner::collect() {
   if (trigger_ports_.empty() && latest_ports_.empty()) {
     for (size_t p = 0; p < inputs.size(); ++p) {
       if (!inputs[p]) continue;
-      if (gn.spec.inputs()[p].mode == InputMode::Latest) latest_ports_.push_back(static_cast<int>(p));
+      if (spec.inputs()[p].mode == InputMode::Latest) latest_ports_.push_back(static_cast<int>(p));
       else trigger_ports_.push_back(static_cast<int>(p));
     }
     heads_.resize(inputs.size());
   }
-  auto& in = ctx_.inputs();
+  auto& in = ctx_.in_;
   Packet x;
   for (int p : latest_ports_)
     while (inputs[p]->pop(x)) latest_[p] = std::move(x);
@@ -108,7 +170,7 @@ NodeRunner::Inputs NodeRunner::collect() {
       return q->drained() ? Inputs::Ended : Inputs::Waiting;
     }
     ctx_.set_stamp(in[trigger_ports_[0]].stamp_ns);
-  } else if (gn.spec.sync_policy() == SyncPolicy::Any) {
+  } else if (spec.sync_policy() == SyncPolicy::Any) {
     int best = -1;
     bool all_drained = true;
     for (int p : trigger_ports_) {
@@ -126,7 +188,7 @@ NodeRunner::Inputs NodeRunner::collect() {
     ctx_.set_stamp(in[best].stamp_ns);
   } else {
     // Exact / approximate: drop heads too old to ever match the newest head.
-    const int64_t tol = gn.spec.sync_policy() == SyncPolicy::Exact ? 0 : gn.spec.sync_tolerance_ns();
+    const int64_t tol = spec.sync_policy() == SyncPolicy::Exact ? 0 : spec.sync_tolerance_ns();
     for (;;) {
       int64_t tmax = INT64_MIN;
       for (int p : trigger_ports_) {
@@ -169,3 +231,13 @@ bool NodeRunner::try_fire() {
 }
 
 }  // namespace tether::detail
+
+namespace tether {
+
+void Context::emit(int output, Packet p) { runner_->emit(output, std::move(p)); }
+bool Context::stopping() const { return runner_->stopping(); }
+void Context::sleep_until(int64_t steady_ns) {
+  if (!deterministic_) runner_->sleep_until(steady_ns);
+}
+
+}  // namespace tether

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "edge_queue.hpp"
+#include "histogram.hpp"
 #include "notifier.hpp"
 #include "tether/graph.hpp"
 #include "tether/node.hpp"
@@ -42,9 +43,14 @@ struct RunShared {
   void wake_all();
 };
 
-class NodeRunner : public Emitter {
+/// What a run-time parameter change notifies (the runtime's listener).
+using ParamApplied = std::function<void(const std::string& node, const std::string& param,
+                                        const ParamValue& value)>;
+
+class NodeRunner {
  public:
-  NodeRunner(GraphNode& node, RunShared& shared);
+  /// `gn.node` is the fresh instance of this run, declared into `spec`.
+  NodeRunner(GraphNode& node, Spec& spec, RunShared& shared);
 
   GraphNode& gn;
   RunShared& shared;
@@ -54,9 +60,20 @@ class NodeRunner : public Emitter {
   bool done = false;  ///< will never run again; outputs closed
   int thread = 0;     ///< worker index, for traces
 
-  std::vector<int64_t> durations_ns;
+  Spec& spec;      ///< this run's declaration (its bound fields point into gn.node)
+  LatencyHistogram durations;  ///< process() times
+  LatencyHistogram latency;    ///< sinks, real-time: capture stamp to process()
+  bool measure_latency = false;
   std::vector<TraceEvent> trace;
   std::atomic<int64_t> busy_since{0};  ///< inside process() since (0: not)
+
+  /// Dynamic parameters. queue_change takes a checked value from any thread; apply_pending
+  /// writes what is queued (bound fields, then on_change callbacks) on the node's thread.
+  void queue_change(const std::string& param, ParamValue value);
+  void apply_pending();
+  bool has_pending() const { return has_pending_.load(std::memory_order_acquire); }
+  std::vector<ParamState> current_params() const;
+  ParamApplied on_applied;
 
   /// Non-sources: runs process() once if the inputs allow it; false when nothing to do.
   bool try_fire();
@@ -64,10 +81,9 @@ class NodeRunner : public Emitter {
   void fire_source();
   void finish();  ///< marks done and closes every output
 
-  void emit(int output, Packet p) override;
-  bool stopping() const override { return shared.stopping.load(std::memory_order_relaxed); }
-  bool deterministic() const override { return shared.deterministic; }
-  void sleep_until(int64_t steady_ns) override;
+  void emit(int output, Packet p);
+  bool stopping() const { return shared.stopping.load(std::memory_order_relaxed); }
+  void sleep_until(int64_t steady_ns);
 
  private:
   enum class Inputs { Ready, Waiting, Ended };
@@ -75,6 +91,10 @@ class NodeRunner : public Emitter {
   void run_process();
 
   Context ctx_;
+  mutable std::mutex param_mutex_;
+  Params current_;  ///< values the node runs with now, under param_mutex_
+  std::vector<std::pair<std::string, ParamValue>> pending_;
+  std::atomic<bool> has_pending_{false};
   std::vector<int> trigger_ports_, latest_ports_;
   std::vector<Packet> latest_;
   std::vector<Packet> heads_;

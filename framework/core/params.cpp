@@ -53,12 +53,23 @@ std::string ParamSpec::check(const ParamValue& v) const {
       if (!std::isfinite(x)) return "value is not a finite number";
       return out_of_range(x);
     }
-    case ParamType::DoubleList:
-      for (double x : std::get<std::vector<double>>(v)) {
-        auto e = out_of_range(x);
-        if (!e.empty()) return "element " + e;
+    case ParamType::DoubleList: {
+      const auto& list = std::get<std::vector<double>>(v);
+      if (list.size() < min_size || list.size() > max_size) {
+        std::string want = min_size == max_size ? "exactly " + std::to_string(min_size)
+                           : max_size == SIZE_MAX ? "at least " + std::to_string(min_size)
+                           : "from " + std::to_string(min_size) + " to " + std::to_string(max_size);
+        return "has " + std::to_string(list.size()) + " element" + (list.size() == 1 ? "" : "s") +
+               ", expects " + want;
+      }
+      for (size_t k = 0; k < list.size(); ++k) {
+        if (!std::isfinite(list[k]))
+          return "element " + std::to_string(k + 1) + " is not a finite number";
+        auto e = out_of_range(list[k]);
+        if (!e.empty()) return "element " + std::to_string(k + 1) + ": " + e;
       }
       return "";
+    }
     case ParamType::String:
       if (!choices.empty()) {
         const auto& s = std::get<std::string>(v);
@@ -73,6 +84,49 @@ std::string ParamSpec::check(const ParamValue& v) const {
       return "";
   }
   return "";
+}
+
+std::string ParamSpec::parse(const ConfigValue& v, ParamValue& out) const {
+  const std::string expect = std::string("expects ") + to_string(type);
+  switch (type) {
+    case ParamType::Bool: {
+      bool b;
+      if (!v.to_bool(b)) return expect + " (true or false), got " + v.describe();
+      out = b;
+      break;
+    }
+    case ParamType::Int: {
+      int64_t i;
+      if (!v.to_int(i)) return expect + " (a whole number), got " + v.describe();
+      out = i;
+      break;
+    }
+    case ParamType::Double: {
+      double d;
+      if (!v.to_double(d)) return expect + " (a number), got " + v.describe();
+      out = d;
+      break;
+    }
+    case ParamType::String:
+      if (!v.is_scalar()) return expect + ", got " + v.describe();
+      out = v.text();
+      break;
+    case ParamType::DoubleList: {
+      if (!v.is_list()) return expect + " such as [1, 2.5], got " + v.describe();
+      std::vector<double> list;
+      for (size_t k = 0; k < v.items().size(); ++k) {
+        const ConfigValue& e = v.items()[k];
+        double d;
+        if (!e.to_double(d))
+          return expect + "; element " + std::to_string(k + 1) + " (" + e.describe() +
+                 ") is not a number";
+        list.push_back(d);
+      }
+      out = std::move(list);
+      break;
+    }
+  }
+  return check(out);
 }
 
 const ParamValue& Params::raw(const std::string& name) const {

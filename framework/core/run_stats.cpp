@@ -16,6 +16,16 @@ std::string RunResult::stats_table() const {
   for (const auto& e : edges)
     s += fmt::format("{:<44} {:>10} {:>10} {:>10}\n", e.from + " -> " + e.to, e.delivered,
                      e.dropped, e.max_depth);
+  bool any_latency = false;
+  for (const auto& n : nodes) any_latency |= n.latency_samples > 0;
+  if (any_latency) {
+    s += fmt::format("\n{:<24} {:>10} {:>14} {:>14} {:>14}\n", "end-to-end latency", "samples",
+                     "p50_us", "p99_us", "max_us");
+    for (const auto& n : nodes)
+      if (n.latency_samples > 0)
+        s += fmt::format("{:<24} {:>10} {:>14.1f} {:>14.1f} {:>14.1f}\n", n.name,
+                         n.latency_samples, n.latency_p50_us, n.latency_p99_us, n.latency_max_us);
+  }
   s += fmt::format("\nwall time {:.3f} s\n", wall_s);
   return s;
 }

@@ -15,6 +15,7 @@
 #include <set>
 #include <thread>
 
+#include "run_session.hpp"
 #include "schedulers.hpp"
 
 namespace tether {
@@ -22,6 +23,8 @@ namespace tether {
 using detail::EdgeQueue;
 using detail::NodeRunner;
 using detail::RunShared;
+using detail::LatencyHistogram;
+using detail::ParamApplied;
 
 namespace {
 
@@ -112,100 +115,300 @@ class Supervisor {
 NodeStats node_stats(const NodeRunner& r) {
   NodeStats s;
   s.name = r.gn.desc.name;
-  std::vector<int64_t> d = r.durations_ns;
-  s.messages = d.size();
-  if (d.empty()) return s;
-  double sum = 0;
-  for (auto x : d) sum += static_cast<double>(x);
-  s.mean_us = sum / d.size() / 1e3;
-  auto pct = [&](double q) {
-    size_t k = std::min(d.size() - 1, static_cast<size_t>(q * (d.size() - 1) + 0.5));
-    std::nth_element(d.begin(), d.begin() + k, d.end());
-    return d[k] / 1e3;
-  };
-  s.p50_us = pct(0.5);
-  s.p99_us = pct(0.99);
-  s.max_us = *std::max_element(d.begin(), d.end()) / 1e3;
+  const LatencyHistogram& d = r.durations;
+  s.messages = d.count();
+  if (d.count() > 0) {
+    s.mean_us = d.mean() / 1e3;
+    s.p50_us = d.quantile(0.5) / 1e3;
+    s.p99_us = d.quantile(0.99) / 1e3;
+    s.max_us = d.max() / 1e3;
+  }
+  if (r.latency.count() > 0) {
+    s.latency_samples = r.latency.count();
+    s.latency_p50_us = r.latency.quantile(0.5) / 1e3;
+    s.latency_p99_us = r.latency.quantile(0.99) / 1e3;
+    s.latency_max_us = r.latency.max() / 1e3;
+  }
   return s;
+}
+
+/// The ports of a declaration, for comparing two declarations of one node.
+std::string shape(const Spec& s) {
+  std::string out;
+  for (const auto& p : s.inputs())
+    out += "in " + p.name + ":" + p.type + (p.mode == InputMode::Latest ? " latest" : "") + "; ";
+  for (const auto& p : s.outputs()) out += "out " + p.name + ":" + p.type + "; ";
+  for (const auto& p : s.params()) out += "param " + p.name + "; ";
+  return out;
 }
 
 }  // namespace
 
-void Runtime::request_stop() { stop_requests_.fetch_add(1); }
+namespace detail {
 
-RunResult Runtime::run(const RunOptions& options) {
-  RunResult result;
-  int64_t t_start = now_ns();
-  RunShared shared;
-  shared.deterministic = options.deterministic;
-  shared.tracing = !options.trace_path.empty();
-  shared.trace_limit = options.trace_limit;
-  shared.spin_ns = static_cast<int64_t>(options.spin_us) * 1000;
+std::string check_param_change(const GraphNode& gn, const std::string& param,
+                               const ConfigValue& value, ParamValue& out) {
+  const std::string who = "node '" + gn.desc.name + "': ";
+  const ParamSpec* ps = gn.spec.find_param(param);
+  if (!ps) {
+    std::vector<std::string> names;
+    for (const auto& p : gn.spec.params()) names.push_back(p.name);
+    return who + "unknown parameter '" + param + "'" + did_you_mean(param, names) +
+           " (`tether inspect " + gn.desc.plugin + "` lists its parameters)";
+  }
+  if (!ps->dynamic)
+    return who + "parameter '" + param + "' is read once at start and cannot change while " +
+           "the graph runs; set it in the graph file or with --set";
+  std::string err = ps->parse(value, out);
+  return err.empty() ? "" : who + "parameter '" + param + "' " + err;
+}
 
-  detail::Runners runners;
-  for (auto& gn : graph_.nodes) runners.push_back(std::make_unique<NodeRunner>(gn, shared));
-  std::vector<std::unique_ptr<EdgeQueue>> queues;
+RunSession::RunSession(Graph& graph, const RunOptions& options, std::atomic<int>& stop_requests)
+    : graph_(graph), options_(options), stop_requests_(stop_requests) {
+  shared_.deterministic = options.deterministic;
+  shared_.tracing = !options.trace_path.empty();
+  shared_.trace_limit = options.trace_limit;
+  shared_.spin_ns = static_cast<int64_t>(options.spin_us) * 1000;
+}
+
+RunSession::~RunSession() { stop(); }
+
+bool RunSession::prepare() {
+  // A node lives for one run: every run declares fresh instances, made as validation made them.
+  for (auto& gn : graph_.nodes) {
+    std::unique_ptr<Node> node;
+    Spec spec(&gn.desc.params);
+    try {
+      if (!gn.create) throw std::logic_error("the graph has no way to create its nodes");
+      node = gn.create();
+      node->declare(spec);
+    } catch (const std::exception& e) {
+      shared_.fail(gn.desc.name, std::string("declare: ") + e.what());
+      return false;
+    }
+    if (shape(spec) != shape(gn.spec)) {
+      shared_.fail(gn.desc.name, "plugin '" + gn.desc.plugin + "' declared other ports or " +
+                                     "parameters for this run than when the graph was checked; " +
+                                     "declare() may depend only on the node's parameters");
+      return false;
+    }
+    spec.clear_config();
+    gn.spec = std::move(spec);
+    gn.node = std::move(node);
+  }
+  for (auto& gn : graph_.nodes)
+    runners_.push_back(std::make_unique<NodeRunner>(gn, gn.spec, shared_));
   for (const auto& e : graph_.edges) {
     // An edge into a latest() input carries a value, not a stream: it never blocks.
     bool latest = graph_.nodes[e.to].spec.inputs()[e.to_port].mode == InputMode::Latest;
     QueuePolicy policy = latest ? QueuePolicy::KeepLatest : e.desc.policy;
-    queues.push_back(std::make_unique<EdgeQueue>(policy, e.desc.depth, !options.deterministic));
-    runners[e.to]->inputs[e.to_port] = queues.back().get();
-    runners[e.from]->outputs[e.from_port].push_back(queues.back().get());
-    shared.queues.push_back(queues.back().get());
+    queues_.push_back(std::make_unique<EdgeQueue>(policy, e.desc.depth, !options_.deterministic));
+    runners_[e.to]->inputs[e.to_port] = queues_.back().get();
+    runners_[e.from]->outputs[e.from_port].push_back(queues_.back().get());
+    shared_.queues.push_back(queues_.back().get());
   }
+  for (auto& r : runners_)  // sources in the graph file's order
+    if (r->is_source) sources_.push_back(r.get());
+  for (int i : graph_.topo_order)
+    if (!runners_[i]->is_source) others_.push_back(runners_[i].get());
 
-  // Start in topological order; a failure stops the nodes already started.
-  std::vector<int> started;
+  if (!options_.param_changes.empty() && !options_.deterministic) {
+    shared_.fail(options_.param_changes[0].node,
+                 "scripted parameter changes need the deterministic scheduler; in real-time "
+                 "runs change parameters with Runtime::set_param while the graph runs");
+    return false;
+  }
+  for (const auto& c : options_.param_changes) {
+    int n = graph_.find(c.node);
+    ParamValue v;
+    std::string err = n < 0 ? "no node named '" + c.node + "'"
+                            : check_param_change(graph_.nodes[n], c.param, c.value, v);
+    if (!err.empty()) {
+      shared_.fail(c.node, "scripted change at round " + std::to_string(c.round) + ": " + err);
+      return false;
+    }
+  }
+  return true;
+}
+
+EdgeQueue* RunSession::add_feed(int node, int input) {
+  queues_.push_back(std::make_unique<EdgeQueue>(QueuePolicy::Block, 8, false));
+  runners_[node]->inputs[input] = queues_.back().get();
+  shared_.queues.push_back(queues_.back().get());
+  return queues_.back().get();
+}
+
+EdgeQueue* RunSession::add_tap(int node, int output) {
+  queues_.push_back(std::make_unique<EdgeQueue>(QueuePolicy::Block, 8, false));
+  runners_[node]->outputs[output].push_back(queues_.back().get());
+  return queues_.back().get();
+}
+
+bool RunSession::start() {
   for (int i : graph_.topo_order) {
     GraphNode& gn = graph_.nodes[i];
     try {
+      for (const auto& ps : gn.spec.params())
+        if (ps.bind) ps.bind(gn.params.raw(ps.name));
       gn.node->start(gn.params);
-      started.push_back(i);
+      started_.push_back(i);
     } catch (const std::exception& e) {
-      shared.fail(gn.desc.name, std::string("start: ") + e.what());
-      break;
+      shared_.fail(gn.desc.name, std::string("start: ") + e.what());
+      return false;
     }
   }
+  return true;
+}
 
-  if (started.size() == graph_.nodes.size()) {
-    Supervisor supervisor(shared, runners, graph_, queues, stop_requests_, options.watchdog_s);
-    if (options.deterministic) detail::run_deterministic(runners, graph_.topo_order, shared);
-    else detail::run_realtime(runners, shared);
-    result.interrupted = supervisor.interrupted();
+void RunSession::apply_scripted(uint64_t round) {
+  for (const auto& c : options_.param_changes) {
+    if (c.round != round) continue;
+    int n = graph_.find(c.node);
+    ParamValue v;
+    if (check_param_change(graph_.nodes[n], c.param, c.value, v).empty())
+      runners_[n]->queue_change(c.param, std::move(v));
   }
-  result.wall_s = (now_ns() - t_start) / 1e9;  // the run itself, not the statistics below
+}
 
-  for (int i : started) {
+bool RunSession::round() {
+  if (shared_.abort.load()) return false;
+  apply_scripted(round_);
+  ++round_;
+  for (auto& r : runners_)
+    if (r->has_pending()) r->apply_pending();
+  if (shared_.abort.load()) return false;
+  return deterministic_round(sources_, others_, shared_);
+}
+
+void RunSession::run() {
+  Supervisor supervisor(shared_, runners_, graph_, queues_, stop_requests_, options_.watchdog_s);
+  if (options_.deterministic) {
+    while (round()) {
+    }
+  } else {
+    run_realtime(runners_, shared_);
+  }
+  interrupted_ = supervisor.interrupted();
+}
+
+void RunSession::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  for (int i : started_) {
     GraphNode& gn = graph_.nodes[i];
     try {
       gn.node->stop();
     } catch (const std::exception& e) {
-      shared.fail(gn.desc.name, std::string("stop: ") + e.what());
+      shared_.fail(gn.desc.name, std::string("stop: ") + e.what());
     }
   }
+}
 
-  result.ok = shared.error.empty();
-  result.error = shared.error;
-  result.failed_node = shared.failed_node;
-  for (auto& r : runners) result.nodes.push_back(node_stats(*r));
+RunResult RunSession::result(double wall_s) {
+  RunResult result;
+  result.wall_s = wall_s;
+  result.interrupted = interrupted_;
+  result.ok = shared_.error.empty();
+  result.error = shared_.error;
+  result.failed_node = shared_.failed_node;
+  for (auto& r : runners_) result.nodes.push_back(node_stats(*r));
   for (size_t e = 0; e < graph_.edges.size(); ++e) {
     EdgeStats s;
     s.from = endpoint(graph_.edges[e].desc, true);
     s.to = endpoint(graph_.edges[e].desc, false);
-    s.delivered = queues[e]->delivered.load();
-    s.dropped = queues[e]->dropped.load();
-    s.max_depth = queues[e]->max_depth;
+    s.delivered = queues_[e]->delivered.load();
+    s.dropped = queues_[e]->dropped.load();
+    s.max_depth = queues_[e]->max_depth;
     result.edges.push_back(s);
   }
-  if (!options.trace_path.empty()) {
+  if (!options_.trace_path.empty()) {
     try {
-      detail::write_trace(options.trace_path, runners);
+      write_trace(options_.trace_path, runners_);
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
     }
   }
   return result;
+}
+
+std::string RunSession::set_param(int node, const std::string& param, const ConfigValue& value) {
+  ParamValue v;
+  std::string err = check_param_change(graph_.nodes[node], param, value, v);
+  if (err.empty()) runners_[node]->queue_change(param, std::move(v));
+  return err;
+}
+
+std::vector<ParamState> RunSession::params(int node) const {
+  return runners_[node]->current_params();
+}
+
+void RunSession::set_listener(ParamApplied listener) {
+  for (auto& r : runners_) r->on_applied = listener;
+}
+
+}  // namespace detail
+
+Runtime::Runtime(Graph& graph) : graph_(graph) {}
+Runtime::~Runtime() = default;
+
+void Runtime::request_stop() { stop_requests_.fetch_add(1); }
+
+RunResult Runtime::run(const RunOptions& options) {
+  int64_t t_start = now_ns();
+  detail::RunSession session(graph_, options, stop_requests_);
+  bool ready;
+  {
+    std::lock_guard<std::mutex> lock(session_mutex_);
+    ready = session.prepare();
+    if (ready) {
+      if (listener_) {
+        auto l = listener_;
+        session.set_listener([l](const std::string& n, const std::string& p,
+                                 const ParamValue& v) { (*l)(n, p, v); });
+      }
+      session_ = &session;
+    }
+  }
+  if (ready && session.start()) session.run();
+  double wall_s = (now_ns() - t_start) / 1e9;  // the run itself, not the statistics below
+  {
+    std::lock_guard<std::mutex> lock(session_mutex_);
+    session_ = nullptr;
+  }
+  session.stop();
+  return session.result(wall_s);
+}
+
+std::string Runtime::set_param(const std::string& node, const std::string& param,
+                               const ConfigValue& value) {
+  std::lock_guard<std::mutex> lock(session_mutex_);
+  int n = graph_.find(node);
+  if (n < 0) {
+    std::vector<std::string> names;
+    for (const auto& gn : graph_.nodes) names.push_back(gn.desc.name);
+    return "no node named '" + node + "' in the graph" + did_you_mean(node, names);
+  }
+  if (session_) return session_->set_param(n, param, value);
+  ParamValue v;
+  std::string err = detail::check_param_change(graph_.nodes[n], param, value, v);
+  if (err.empty()) graph_.nodes[n].params.set(param, std::move(v));
+  return err;
+}
+
+std::vector<ParamState> Runtime::get_params(const std::string& node) const {
+  std::lock_guard<std::mutex> lock(session_mutex_);
+  int n = graph_.find(node);
+  if (n < 0) throw std::out_of_range("no node named '" + node + "' in the graph");
+  if (session_) return session_->params(n);
+  std::vector<ParamState> out;
+  const GraphNode& gn = graph_.nodes[n];
+  for (const auto& ps : gn.spec.params()) out.push_back({ps, gn.params.raw(ps.name)});
+  return out;
+}
+
+void Runtime::set_param_listener(ParamListener listener) {
+  std::lock_guard<std::mutex> lock(session_mutex_);
+  listener_ = listener ? std::make_shared<ParamListener>(std::move(listener)) : nullptr;
 }
 
 static std::atomic<Runtime*> g_signal_runtime{nullptr};

@@ -10,9 +10,11 @@ namespace tether::detail {
 
 using Runners = std::vector<std::unique_ptr<NodeRunner>>;
 
-/// One thread, unbounded queues, sources fired in turn, then every node in topological order
-/// until nothing can run: identical outputs for identical inputs.
-void run_deterministic(Runners& runners, const std::vector<int>& topo_order, RunShared& shared);
+/// One round of the deterministic scheduler (one thread, unbounded queues): every source that
+/// has not ended fires once (in the graph file's order), then every other node in topological
+/// order until it cannot run. False when nothing ran: the graph is done or waits for input.
+bool deterministic_round(const std::vector<NodeRunner*>& sources,
+                         const std::vector<NodeRunner*>& others, RunShared& shared);
 
 /// Sources on threads of their own, other nodes on worker threads (one per node, or shared by
 /// nodes that name the same `thread:`), bounded queues with each edge's policy.

@@ -1,8 +1,13 @@
 #include "tether/spec.hpp"
 
+#include <stdexcept>
+
 namespace tether {
 
 ParamDecl Spec::add_param(std::string name, ParamType type, ParamValue def, std::string doc) {
+  if (find_param(name))
+    throw std::invalid_argument("parameter '" + name + "' is declared twice; give each "
+                                "parameter its own name");
   params_.push_back(ParamSpec{std::move(name), type, std::move(def), {}, {}, {}, std::move(doc)});
   return ParamDecl(&params_.back());
 }
@@ -27,6 +32,54 @@ ParamDecl Spec::param(std::string name, std::string def, std::string doc) {
 }
 ParamDecl Spec::param(std::string name, std::vector<double> def, std::string doc) {
   return add_param(std::move(name), ParamType::DoubleList, std::move(def), std::move(doc));
+}
+
+ParamDecl Spec::param(std::string name, std::vector<double>* field, std::vector<double> def,
+                      std::string doc) {
+  return param<std::vector<double>, std::vector<double>>(std::move(name), field, def,
+                                                         std::move(doc));
+}
+
+void Spec::check_new_port(const std::deque<PortSpec>& ports, const std::string& name,
+                          const char* kind) {
+  for (const auto& p : ports)
+    if (p.name == name)
+      throw std::invalid_argument(std::string(kind) + " '" + name + "' is declared twice; " +
+                                  "give each " + kind + " its own name");
+}
+
+const ConfigValue* Spec::configured(const std::string& name) const {
+  if (!configured_) return nullptr;
+  auto it = configured_->find(name);
+  return it == configured_->end() ? nullptr : &it->second;
+}
+
+template <>
+bool Spec::config<bool>(const std::string& name, bool def) const {
+  const ConfigValue* v = configured(name);
+  bool b;
+  return v && v->to_bool(b) ? b : def;
+}
+template <>
+int64_t Spec::config<int64_t>(const std::string& name, int64_t def) const {
+  const ConfigValue* v = configured(name);
+  int64_t i;
+  return v && v->to_int(i) ? i : def;
+}
+template <>
+int Spec::config<int>(const std::string& name, int def) const {
+  return static_cast<int>(config<int64_t>(name, def));
+}
+template <>
+double Spec::config<double>(const std::string& name, double def) const {
+  const ConfigValue* v = configured(name);
+  double d;
+  return v && v->to_double(d) ? d : def;
+}
+template <>
+std::string Spec::config<std::string>(const std::string& name, std::string def) const {
+  const ConfigValue* v = configured(name);
+  return v && v->is_scalar() ? v->text() : def;
 }
 
 const ParamSpec* Spec::find_param(const std::string& name) const {

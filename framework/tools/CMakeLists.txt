@@ -2,7 +2,7 @@
 # `tether bench chain` measures. The top-level CMakeLists.txt links them into the executable.
 tether_add_cli_command(tether_tools_cli
   SOURCES cmd_graph.cpp cmd_plugins.cpp cmd_bench_chain.cpp bench_nodes.cpp
-  LIBRARIES spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)
+  LIBRARIES tether::msgs spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)
 
 # PNG plots for offline tools (eval, fit, replay).
 add_library(tether_plot STATIC plot.cpp)

@@ -41,17 +41,17 @@ double median(std::vector<double> v) {
 ChainRun run_chain(const ChainArgs& a, bool threaded, int64_t messages, int in_flight) {
   GraphDesc desc;
   auto& src = desc.add_node("source", "bench_source");
-  src.params["messages"] = YAML::Node(messages);
-  src.params["in_flight"] = YAML::Node(in_flight);
+  src.params["messages"] = tether::ConfigValue(messages);
+  src.params["in_flight"] = tether::ConfigValue(in_flight);
   if (!a.size.empty()) {
     int w = 0, h = 0;
     if (sscanf(a.size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0) {
       std::cerr << "error: --size takes WxH, e.g. 640x480; got '" << a.size << "'\n";
       fail(2);
     }
-    src.params["payload"] = YAML::Node("image");
-    src.params["width"] = YAML::Node(w);
-    src.params["height"] = YAML::Node(h);
+    src.params["payload"] = tether::ConfigValue("image");
+    src.params["width"] = tether::ConfigValue(w);
+    src.params["height"] = tether::ConfigValue(h);
   }
   std::string prev = "source";
   for (int i = 0; i < a.nodes; ++i) {

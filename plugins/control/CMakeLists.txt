@@ -7,4 +7,4 @@ target_link_libraries(tether_control_laws PUBLIC yaml-cpp)
 tether_add_plugin(tether_control
   SOURCES nodes/pan_tilt_pd.cpp nodes/base_rotation.cpp nodes/face_area_speed.cpp
           nodes/velocity_mux.cpp nodes/command_log.cpp
-  LIBRARIES tether_control_laws)
+  LIBRARIES tether::msgs tether_control_laws)

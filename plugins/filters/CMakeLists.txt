@@ -5,4 +5,4 @@ target_include_directories(tether_kalman_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(tether_kalman_model PUBLIC Eigen3::Eigen yaml-cpp)
 
 tether_add_plugin(tether_kalman_cv SOURCES nodes/kalman_cv.cpp
-  LIBRARIES tether_kalman_model)
+  LIBRARIES tether::msgs tether_kalman_model)

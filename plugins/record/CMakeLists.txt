@@ -13,7 +13,7 @@ add_library(tether_mcap STATIC
   lib/mcap_format.cpp lib/mcap_writer.cpp lib/mcap_reader.cpp lib/base64.cpp lib/schemas.cpp
   ${record_schemas_cpp} lib/message_codec.cpp lib/image_codec.cpp lib/packet_codec.cpp)
 target_include_directories(tether_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(tether_mcap PUBLIC tether::tether nlohmann_json::nlohmann_json
+target_link_libraries(tether_mcap PUBLIC tether::tether tether::msgs nlohmann_json::nlohmann_json
   opencv_core opencv_imgcodecs opencv_imgproc)
 
 # zstd-compressed chunks (written by other tools) are read when libzstd is there (libzstd-dev).

@@ -1,3 +1,3 @@
 tether_add_plugin(tether_synthetic_sources
   SOURCES synthetic_person.cpp
-  LIBRARIES opencv_imgproc)
+  LIBRARIES tether::msgs opencv_imgproc)

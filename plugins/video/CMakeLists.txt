@@ -3,8 +3,8 @@
 # sequences (otb_source).
 add_library(tether_otb STATIC lib/otb_sequence.cpp)
 target_include_directories(tether_otb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(tether_otb PUBLIC opencv_core opencv_imgcodecs)
+target_link_libraries(tether_otb PUBLIC tether::msgs opencv_core opencv_imgcodecs)
 
 tether_add_plugin(video_source SOURCES nodes/video_source.cpp
-  LIBRARIES opencv_videoio opencv_imgproc)
+  LIBRARIES tether::msgs opencv_videoio opencv_imgproc)
 tether_add_plugin(otb_source SOURCES nodes/otb_source.cpp LIBRARIES tether_otb)

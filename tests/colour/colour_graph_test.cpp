@@ -70,9 +70,9 @@ void add_tracker(GraphDesc& g, const std::string& source) {
   // Walking people move slowly in the image: low process noise and a window of the person box
   // times two plus one predicted sigma keep the search on them.
   auto& kf = g.add_node("kf", "kalman_cv");
-  kf.params["max_misses"] = YAML::Node(5);
-  kf.params["q"] = YAML::Load("[100, 100]");
-  kf.params["window_sigma"] = YAML::Node(1.0);
+  kf.params["max_misses"] = tether::ConfigValue(5);
+  kf.params["q"] = tether::ConfigValue::parse_yaml("[100, 100]");
+  kf.params["window_sigma"] = tether::ConfigValue(1.0);
   g.add_edge(source + ".image", "det.image");
   g.add_edge("det.target", "kf.measurement");
   g.add_edge("kf.window", "det.window").delayed = true;
@@ -84,8 +84,8 @@ void add_tracker(GraphDesc& g, const std::string& source) {
 
 TEST(ColourGraph, TracksThePedestrianOfCrossingWithTheKalmanWindow) {
   GraphDesc g;
-  g.add_node("src", "otb_source").params["path"] = YAML::Node(TETHER_SHARED_DATA "/otb/Crossing");
-  g.add_node("det", "colour_person_detector").params["init_box"] = YAML::Load("[205, 151, 17, 50]");
+  g.add_node("src", "otb_source").params["path"] = tether::ConfigValue(TETHER_SHARED_DATA "/otb/Crossing");
+  g.add_node("det", "colour_person_detector").params["init_box"] = tether::ConfigValue::parse_yaml("[205, 151, 17, 50]");
   add_tracker(g, "src");
   g.add_edge("src.truth", "rec.truth");
   const RunResult r = run(g);
@@ -109,12 +109,12 @@ TEST(ColourGraph, TracksThePedestrianOfCrossingWithTheKalmanWindow) {
 TEST(ColourGraph, RunsOnTheSampleVideo) {
   GraphDesc g;
   auto& src = g.add_node("src", "video_source");
-  src.params["path"] = YAML::Node(TETHER_SHARED_DATA "/video/vtest.avi");
-  src.params["max_frames"] = YAML::Node(40);
-  src.params["realtime"] = YAML::Node(false);
+  src.params["path"] = tether::ConfigValue(TETHER_SHARED_DATA "/video/vtest.avi");
+  src.params["max_frames"] = tether::ConfigValue(40);
+  src.params["realtime"] = tether::ConfigValue(false);
   // The walker facing the camera in the first frame: face, black shirt... the detector's
   // shirt model is whatever the torso part of this box holds.
-  g.add_node("det", "colour_person_detector").params["init_box"] = YAML::Load("[500, 157, 30, 75]");
+  g.add_node("det", "colour_person_detector").params["init_box"] = tether::ConfigValue::parse_yaml("[500, 157, 30, 75]");
   add_tracker(g, "src");
   const RunResult r = run(g);
   ASSERT_TRUE(r.ok) << r.error;
@@ -139,7 +139,7 @@ TEST(ColourGraph, RunsOnTheSampleVideo) {
 TEST(ColourGraph, MissingModelFileNamesNodeAndFile) {
   GraphDesc g;
   g.add_node("src", "test_grey_images");
-  g.add_node("det", "colour_person_detector").params["model_file"] = YAML::Node("/nonexistent/models.yaml");
+  g.add_node("det", "colour_person_detector").params["model_file"] = tether::ConfigValue("/nonexistent/models.yaml");
   g.add_edge("src.image", "det.image");
   const RunResult r = run(g);
   ASSERT_FALSE(r.ok);
@@ -160,8 +160,8 @@ TEST(ColourGraph, NeedsAModelOrABox) {
 TEST(ColourGraph, WrongChannelCountIsAClearError) {
   for (int channels : {1, 4}) {
     GraphDesc g;
-    g.add_node("src", "test_grey_images").params["channels"] = YAML::Node(channels);
-    g.add_node("det", "colour_person_detector").params["init_box"] = YAML::Load("[10, 10, 20, 30]");
+    g.add_node("src", "test_grey_images").params["channels"] = tether::ConfigValue(channels);
+    g.add_node("det", "colour_person_detector").params["init_box"] = tether::ConfigValue::parse_yaml("[10, 10, 20, 30]");
     g.add_edge("src.image", "det.image");
     const RunResult r = run(g);
     ASSERT_FALSE(r.ok);
@@ -172,7 +172,7 @@ TEST(ColourGraph, WrongChannelCountIsAClearError) {
 TEST(ColourGraph, MalformedInitBoxIsRejected) {
   GraphDesc g;
   g.add_node("src", "test_grey_images");
-  g.add_node("det", "colour_person_detector").params["init_box"] = YAML::Load("[10, 10, 20]");
+  g.add_node("det", "colour_person_detector").params["init_box"] = tether::ConfigValue::parse_yaml("[10, 10, 20]");
   g.add_edge("src.image", "det.image");
   const RunResult r = run(g);
   ASSERT_FALSE(r.ok);

@@ -28,7 +28,7 @@ RunResult run_chain(const std::string& plugin, const std::string& in_port,
   GraphDesc g;
   g.add_node("src", "test_target_script");
   auto& n = g.add_node("ctl", plugin);
-  for (const auto& [k, v] : params) n.params[k] = YAML::Load(v);
+  for (const auto& [k, v] : params) n.params[k] = tether::ConfigValue::parse_yaml(v);
   g.add_node("out", rec);
   g.add_edge("src.target", "ctl." + in_port);
   g.add_edge("ctl.command", "out.in");
@@ -193,12 +193,12 @@ TEST(BaseRotation, TurnsToCancelThePanWithIntegralAction) {
   steady_script(500, 96, 100);
   GraphDesc g;
   g.add_node("src", "test_target_script");
-  g.add_node("head", "pan_tilt_pd").params["pan_limits"] = YAML::Load("[0.3, 0.3]");
+  g.add_node("head", "pan_tilt_pd").params["pan_limits"] = tether::ConfigValue::parse_yaml("[0.3, 0.3]");
   auto& rot = g.add_node("rot", "base_rotation");
-  rot.params["kp"] = YAML::Node(1.0);
-  rot.params["ki"] = YAML::Node(0.5);
-  rot.params["max_angular"] = YAML::Node(0.6);
-  rot.params["max_angular_accel"] = YAML::Node(100.0);
+  rot.params["kp"] = tether::ConfigValue(1.0);
+  rot.params["ki"] = tether::ConfigValue(0.5);
+  rot.params["max_angular"] = tether::ConfigValue(0.6);
+  rot.params["max_angular_accel"] = tether::ConfigValue(100.0);
   g.add_node("out", "test_record_velocity");
   g.add_edge("src.target", "head.target");
   g.add_edge("head.command", "rot.pan");
@@ -220,7 +220,7 @@ TEST(VelocityMux, CombinesLatestLinearAndAngular) {
   g.add_node("src", "test_target_script");
   g.add_node("head", "pan_tilt_pd");
   g.add_node("rot", "base_rotation");
-  g.add_node("speed", "face_area_speed").params["ref_area"] = YAML::Node(400.0);
+  g.add_node("speed", "face_area_speed").params["ref_area"] = tether::ConfigValue(400.0);
   g.add_node("mux", "velocity_mux");
   g.add_node("out", "test_record_velocity");
   g.add_edge("src.target", "head.target");
@@ -243,7 +243,7 @@ TEST(CommandLog, WritesCsvAndRejectsUnwritablePaths) {
     GraphDesc g;
     g.add_node("src", "test_target_script");
     g.add_node("ctl", "pan_tilt_pd");
-    g.add_node("log", "command_log").params["path"] = YAML::Node(path);
+    g.add_node("log", "command_log").params["path"] = tether::ConfigValue(path);
     g.add_edge("src.target", "ctl.target");
     g.add_edge("ctl.command", "log.command");
     return tether_test::run_deterministic(g);

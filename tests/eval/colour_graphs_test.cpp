@@ -65,7 +65,7 @@ TEST(ColourGraphs, TrackVideoGraphRunsOnCrossingAndSmoothsTheDetections) {
                               "overlay.path=" + (out / "overlay.avi").string(),
                               "csv.path=" + (out / "targets.csv").string()})
     apply_override(g, s, d);
-  g.add_node("raw", "target_csv_writer").params["path"] = YAML::Node((out / "raw.csv").string());
+  g.add_node("raw", "target_csv_writer").params["path"] = tether::ConfigValue((out / "raw.csv").string());
   g.add_edge("det.target", "raw.target");
   ASSERT_TRUE(d.ok()) << d.format();
   auto r = tether_test::run_deterministic(g);
@@ -106,7 +106,7 @@ TEST(ColourGraphs, DemoGraphKeepsThePersonAsItComesNearer) {
                                "base_commands.path=" + (out / "base.csv").string()})
     apply_override(g, s, d);
   const std::string truth_csv = (out / "truth.csv").string();
-  g.add_node("truth", "target_csv_writer").params["path"] = YAML::Node(truth_csv);
+  g.add_node("truth", "target_csv_writer").params["path"] = tether::ConfigValue(truth_csv);
   g.add_edge("frames.truth", "truth.target");
   ASSERT_TRUE(d.ok()) << d.format();
   const RunResult r = tether_test::run_deterministic(g);

@@ -32,7 +32,7 @@ Outputs run_filter(const std::map<std::string, std::string>& params) {
   GraphDesc g;
   g.add_node("src", "test_target_script");
   auto& kf = g.add_node("kf", "kalman_cv");
-  for (const auto& [k, v] : params) kf.params[k] = YAML::Load(v);
+  for (const auto& [k, v] : params) kf.params[k] = tether::ConfigValue::parse_yaml(v);
   g.add_node("targets", "test_record_target");
   g.add_node("estimates", "test_record_estimate");
   g.add_node("windows", "test_record_window");
@@ -202,7 +202,7 @@ TEST(KalmanCvNode, RejectsAnUnknownGainModeBeforeRunning) {
   reg.load_default();
   GraphDesc g;
   g.add_node("src", "test_target_script");
-  g.add_node("kf", "kalman_cv").params["gain"] = YAML::Node("optimal");
+  g.add_node("kf", "kalman_cv").params["gain"] = tether::ConfigValue("optimal");
   g.add_edge("src.target", "kf.measurement");
   Diagnostics d;
   EXPECT_FALSE(build_graph(g, reg, d));

@@ -18,7 +18,7 @@ edges:
   ASSERT_TRUE(d.ok()) << d.format();
   ASSERT_EQ(g.nodes.size(), 2u);
   EXPECT_EQ(g.nodes[0].name, "count");
-  EXPECT_EQ(g.nodes[0].params.at("count").as<int>(), 3);
+  EXPECT_EQ(g.nodes[0].params.at("count").text(), "3");
   EXPECT_EQ(g.nodes[0].param_locations.at("step_ms").line, 3);
   EXPECT_EQ(g.nodes[1].thread, "sinks");
   ASSERT_EQ(g.edges.size(), 2u);

@@ -25,7 +25,7 @@ TEST(Params, SpecDeclaresTypesDefaultsRangesAndChoices) {
   EXPECT_EQ(s.find_param("mode")->check(ParamValue{std::string("night")}),
             "'night' is not one of: auto, interior, daylight");
   EXPECT_EQ(s.find_param("q")->check(ParamValue{std::vector<double>{1, -1}}),
-            "element value -1 is out of range (minimum 0)");
+            "element 2: value -1 is out of range (minimum 0)");
   EXPECT_TRUE(s.find_param("device")->required);
   EXPECT_EQ(s.find_param("missing"), nullptr);
 }

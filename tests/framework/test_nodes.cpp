@@ -166,7 +166,7 @@ class TargetSink : public tether::Node {
     in_ = s.input<tether::Target>("target", "targets");
     s.param("gain", 1.0, "a gain").range(0, 10);
     s.param("enabled", true, "a switch");
-    s.param("limits", std::vector<double>{0, 1}, "a list").range(-5, 5);
+    s.param("limits", std::vector<double>{0, 1}, "a list").range(-5, 5).size(2);
     s.param("device", "", "a required path").required();
   }
   void process(tether::Context&) override {}

@@ -77,8 +77,8 @@ int main(int argc, char** argv) {
   tether::Diagnostics d;
   tether::GraphDesc g;
   g.add_node("src", "rt_paced_targets");
-  g.add_node("rec", "mcap_recorder").params["path"] = YAML::Node(path);
-  g.nodes.back().params["topics"] = YAML::Node("/target");
+  g.add_node("rec", "mcap_recorder").params["path"] = tether::ConfigValue(path);
+  g.nodes.back().params["topics"] = tether::ConfigValue("/target");
   g.add_edge("src.target", "rec.in0");
   auto graph = tether::build_graph(g, reg, d);
   if (!graph) {

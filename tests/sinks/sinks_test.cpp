@@ -22,10 +22,10 @@ RunResult record(const std::string& video, const std::string& csv, int frames,
                  std::string* diags = nullptr) {
   GraphDesc g;
   auto& src = g.add_node("src", "otb_source");
-  src.params["path"] = YAML::Node(kCrossing);
-  src.params["max_frames"] = YAML::Node(frames);
-  g.add_node("overlay", "overlay_video_writer").params["path"] = YAML::Node(video);
-  g.add_node("csv", "target_csv_writer").params["path"] = YAML::Node(csv);
+  src.params["path"] = tether::ConfigValue(kCrossing);
+  src.params["max_frames"] = tether::ConfigValue(frames);
+  g.add_node("overlay", "overlay_video_writer").params["path"] = tether::ConfigValue(video);
+  g.add_node("csv", "target_csv_writer").params["path"] = tether::ConfigValue(csv);
   g.add_edge("src.image", "overlay.image");
   g.add_edge("src.truth", "overlay.target");
   g.add_edge("src.truth", "csv.target");

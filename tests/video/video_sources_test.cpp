@@ -69,7 +69,7 @@ RunResult run(GraphDesc& g) {
 GraphDesc video_graph(const std::map<std::string, std::string>& params) {
   GraphDesc g;
   auto& cam = g.add_node("cam", "video_source");
-  for (const auto& [k, v] : params) cam.params[k] = YAML::Load(v);
+  for (const auto& [k, v] : params) cam.params[k] = tether::ConfigValue::parse_yaml(v);
   g.add_node("rec", "test_record_image");
   g.add_edge("cam.image", "rec.in");
   return g;
@@ -135,8 +135,8 @@ namespace {
 GraphDesc otb_graph(const std::string& path, const std::map<std::string, std::string>& params = {}) {
   GraphDesc g;
   auto& src = g.add_node("src", "otb_source");
-  src.params["path"] = YAML::Node(path);
-  for (const auto& [k, v] : params) src.params[k] = YAML::Load(v);
+  src.params["path"] = tether::ConfigValue(path);
+  for (const auto& [k, v] : params) src.params[k] = tether::ConfigValue::parse_yaml(v);
   g.add_node("rec", "test_record_truth");
   g.add_edge("src.image", "rec.image");
   g.add_edge("src.truth", "rec.truth");

@@ -1,13 +1,14 @@
 // Graphs: the description read from YAML (or built in code) and the validated, resolved graph.
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
+#include "tether/config_value.hpp"
 #include "tether/diagnostics.hpp"
 #include "tether/node.hpp"
 #include "tether/registry.hpp"
@@ -25,7 +26,7 @@ const char* to_string(QueuePolicy p);
 struct NodeDesc {
   std::string name;
   std::string plugin;
-  std::map<std::string, YAML::Node> params;  ///< raw values, typed during validation
+  std::map<std::string, ConfigValue> params;  ///< as written; typed during validation
   std::map<std::string, Location> param_locations;
   std::string thread;  ///< real-time scheduler: nodes naming one thread share it
   Location where;
@@ -58,12 +59,15 @@ GraphDesc load_graph_string(const std::string& yaml, const std::string& name, Di
 /// Applies a `node.param=value` override (value parsed as YAML).
 void apply_override(GraphDesc& g, const std::string& assignment, Diagnostics& diags);
 
-/// A node of a validated graph, with its plugin instance.
+/// A node of a validated graph. Each run creates a fresh instance with `create` (a node lives
+/// for one run); `node` is the instance of the latest run (before any run: the one that was
+/// declared during validation, which never runs).
 struct GraphNode {
   NodeDesc desc;
+  std::function<std::unique_ptr<Node>()> create;
   std::unique_ptr<Node> node;
   Spec spec;
-  Params params;
+  Params params;  ///< checked values the next run starts with
   std::vector<std::string> output_types;  ///< resolved (Any outputs take their input's type)
   std::vector<std::string> input_types;   ///< type arriving on each input ("" unconnected)
 };
@@ -81,9 +85,13 @@ class Graph {
   std::vector<GraphEdge> edges;
   std::vector<int> topo_order;  ///< every node once, upstream first (delayed edges ignored)
 
-  int find(const std::string& name) const;
+  int find(const std::string& name) const;  ///< index of node `name`, -1 when none
   Node* node(const std::string& name) const;
   std::string to_dot() const;
+
+ private:
+  mutable std::unordered_map<std::string, int> index_;
+  mutable size_t indexed_ = 0;
 };
 
 /// What `tether check` does: reads the file, applies the `node.param=value` overrides and

@@ -13,9 +13,11 @@ namespace tether {
 
 class Context;
 
-/// Base class of every plugin node. Lifecycle: declare (also used by tools, without running),
-/// start (parameters validated), process (once per firing; sources: until ctx.finish()),
-/// stop (always called once the run ends, also after a failure elsewhere).
+/// Base class of every plugin node. A run creates a fresh instance of every node, so nothing
+/// carries over from one run to the next. Lifecycle: declare (also used by tools, without
+/// running), bound parameter fields written, start (parameters validated), process (once per
+/// firing; sources: until ctx.finish()), stop (always called once the run ends, also after a
+/// failure elsewhere). Dynamic parameters change between two process() calls, never during one.
 class Node {
  public:
   virtual ~Node() = default;
@@ -25,22 +27,15 @@ class Node {
   virtual void stop() {}
 };
 
-/// Implemented by the schedulers: where sent packets go and what the run looks like.
-class Emitter {
- public:
-  virtual ~Emitter() = default;
-  virtual void emit(int output, Packet p) = 0;
-  virtual bool stopping() const = 0;
-  virtual bool deterministic() const = 0;
-  /// Sleeps until the steady-clock time, or less when the run is stopping.
-  virtual void sleep_until(int64_t steady_ns) = 0;
-};
+namespace detail {
+class NodeRunner;
+}
 
-/// What a node sees during one process() call.
+/// What a node sees during one process() call. Made by the runtime (and tether/testing.hpp).
 class Context {
  public:
-  Context(std::string node_name, Emitter* emitter, size_t inputs, size_t outputs)
-      : name_(std::move(node_name)), emitter_(emitter), in_(inputs), seq_(outputs, 0) {}
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
 
   /// The message on `port` for this firing (trigger inputs) or its newest value (latest
   /// inputs); null when there is none.
@@ -65,12 +60,12 @@ class Context {
   }
   template <class T>
   void send(const Output<T>& port, std::shared_ptr<const T> value) {
-    emitter_->emit(port.index, Packet::of<T>(std::move(value), stamp_, seq_[port.index]++));
+    emit(port.index, Packet::of<T>(std::move(value), stamp_, seq_[port.index]++));
   }
   /// Forwards a packet unchanged (same payload, stamp and sequence number).
   template <class T>
   void forward(const Output<T>& port, const Packet& p) {
-    emitter_->emit(port.index, p);
+    emit(port.index, p);
   }
 
   /// Stamp of this firing: that of the triggering input (the newest of a synchronised set).
@@ -81,24 +76,29 @@ class Context {
   void finish() { finished_ = true; }
   bool finished() const { return finished_; }
 
-  bool stopping() const { return emitter_->stopping(); }
+  bool stopping() const;
   /// Deterministic (replay, test, fit) runs: sources must not pace to the wall clock.
-  bool deterministic() const { return emitter_->deterministic(); }
-  void sleep_until(int64_t steady_ns) {
-    if (!deterministic()) emitter_->sleep_until(steady_ns);
-  }
+  bool deterministic() const { return deterministic_; }
+  /// Sleeps until the steady-clock time, or less when the run is stopping; returns at once
+  /// in deterministic runs.
+  void sleep_until(int64_t steady_ns);
   const std::string& node_name() const { return name_; }
 
-  // Runtime side.
-  std::vector<Packet>& inputs() { return in_; }
-
  private:
+  friend class detail::NodeRunner;
+  Context(std::string node_name, detail::NodeRunner* runner, size_t inputs, size_t outputs,
+          bool deterministic)
+      : name_(std::move(node_name)), runner_(runner), in_(inputs), seq_(outputs, 0),
+        deterministic_(deterministic) {}
+  void emit(int output, Packet p);
+
   std::string name_;
-  Emitter* emitter_;
+  detail::NodeRunner* runner_;
   std::vector<Packet> in_;
   std::vector<uint64_t> seq_;
   int64_t stamp_ = 0;
   bool finished_ = false;
+  bool deterministic_ = false;
 };
 
 }  // namespace tether

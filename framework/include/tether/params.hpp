@@ -2,11 +2,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include "tether/config_value.hpp"
 
 namespace tether {
 
@@ -25,9 +28,19 @@ struct ParamSpec {
   std::vector<std::string> choices;  ///< allowed strings, when not empty
   std::string doc;
   bool required = false;  ///< no usable default: the graph must set it
+  bool dynamic = false;   ///< may change while the graph runs (between two process() calls)
+  size_t min_size = 0, max_size = SIZE_MAX;  ///< lists: allowed number of elements
+
+  /// Bound field: writes a (checked) value into the node's member; set by Spec::param(name, &f..).
+  std::function<void(const ParamValue&)> bind;
+  /// Called after a run-time change has been written (the node recomputes what depends on it).
+  std::function<void()> on_change;
 
   /// Empty when `v` is acceptable, else what is wrong with it.
   std::string check(const ParamValue& v) const;
+  /// Types `v` as this parameter (ints widen to doubles) and checks it. Empty on success, else
+  /// the text a graph file would get after "parameter 'NAME' " (e.g. "expects double, got 'x'").
+  std::string parse(const ConfigValue& v, ParamValue& out) const;
 };
 
 /// Fluent refinement of a declared parameter: `spec.param("gain", 0.5, "P gain").range(0, 10)`.
@@ -39,6 +52,18 @@ class ParamDecl {
   ParamDecl& max(double hi) { s_->max = hi; return *this; }
   ParamDecl& choices(std::vector<std::string> c) { s_->choices = std::move(c); return *this; }
   ParamDecl& required() { s_->required = true; return *this; }
+  /// May be changed while the graph runs (`Runtime::set_param`, the live view); the new value
+  /// is written between two process() calls, never during one.
+  ParamDecl& dynamic() { s_->dynamic = true; return *this; }
+  /// Run-time changes call `f` after the bound field holds the new value (implies dynamic()).
+  ParamDecl& on_change(std::function<void()> f) {
+    s_->dynamic = true;
+    s_->on_change = std::move(f);
+    return *this;
+  }
+  /// Lists: exactly `n` elements, or from `lo` to `hi`.
+  ParamDecl& size(size_t n) { s_->min_size = s_->max_size = n; return *this; }
+  ParamDecl& size(size_t lo, size_t hi) { s_->min_size = lo; s_->max_size = hi; return *this; }
 
  private:
   ParamSpec* s_;

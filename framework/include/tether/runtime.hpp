@@ -3,6 +3,9 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -10,18 +13,32 @@
 
 namespace tether {
 
+/// A parameter change scripted for a deterministic run: applied before round `round` (0: before
+/// the first), so the same script gives the same output every time.
+struct ScriptedParamChange {
+  uint64_t round = 0;
+  std::string node, param;
+  ConfigValue value;
+};
+
 struct RunOptions {
   bool deterministic = false;  ///< one thread, lossless, topological order
   double watchdog_s = 5.0;     ///< report a node stuck in process() this long; 0: off
   std::string trace_path;      ///< Chrome trace-event JSON, when set
   size_t trace_limit = 2'000'000;
   int spin_us = 50;  ///< real-time: how long an idle worker spins before sleeping
+  std::vector<ScriptedParamChange> param_changes;  ///< deterministic runs only
 };
 
 struct NodeStats {
   std::string name;
   uint64_t messages = 0;  ///< process() calls
   double mean_us = 0, p50_us = 0, p99_us = 0, max_us = 0;
+  /// Nodes that send nothing (sinks, drivers), real-time runs: end-to-end latency of what they
+  /// receive, from the capture stamp of the source message it descends from to the start of
+  /// process(). `latency_samples` 0: not measured.
+  uint64_t latency_samples = 0;
+  double latency_p50_us = 0, latency_p99_us = 0, latency_max_us = 0;
 };
 
 struct EdgeStats {
@@ -43,20 +60,50 @@ struct RunResult {
   std::string stats_table() const;
 };
 
+/// One parameter of a node as it stands now.
+struct ParamState {
+  ParamSpec spec;
+  ParamValue value;
+};
+
+namespace detail {
+class RunSession;
+}
+
 class Runtime {
  public:
-  explicit Runtime(Graph& graph) : graph_(graph) {}
-  /// Starts every node, runs until the sources end, a stop is requested or a node fails,
-  /// then stops every node.
+  explicit Runtime(Graph& graph);
+  ~Runtime();
+  /// Creates a fresh instance of every node, starts them, runs until the sources end, a stop
+  /// is requested or a node fails, then stops every node. May be called again: each run
+  /// starts from the graph description, as the first did.
   RunResult run(const RunOptions& options);
   /// Asks a running graph to end: sources stop, queued messages drain. Thread and
   /// signal safe (only sets a flag). A second request abandons queued messages.
   void request_stop();
   Graph& graph() { return graph_; }
 
+  /// Changes a dynamic() parameter, from any thread. The value is typed and checked against
+  /// the declaration at once; "" when accepted, else the error a graph file would get
+  /// ("node 'kf': parameter 'q' ..."), and the old value stays. While a run is going, the node
+  /// gets the value between two process() calls (deterministic runs: at the next round);
+  /// otherwise the next run starts with it.
+  std::string set_param(const std::string& node, const std::string& param,
+                        const ConfigValue& value);
+  /// Every parameter of `node` with the value it runs with now (pending changes not yet
+  /// applied are not shown). Throws std::out_of_range for an unknown node.
+  std::vector<ParamState> get_params(const std::string& node) const;
+  /// Called (on the node's thread) after a changed value has been applied.
+  using ParamListener =
+      std::function<void(const std::string& node, const std::string& param, const ParamValue&)>;
+  void set_param_listener(ParamListener listener);
+
  private:
   Graph& graph_;
   std::atomic<int> stop_requests_{0};
+  mutable std::mutex session_mutex_;
+  detail::RunSession* session_ = nullptr;  ///< the run in progress, under session_mutex_
+  std::shared_ptr<ParamListener> listener_;
 };
 
 /// Installs SIGINT/SIGTERM handlers that call request_stop on `rt` (nullptr to remove).

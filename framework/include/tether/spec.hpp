@@ -3,8 +3,13 @@
 #pragma once
 
 #include <deque>
+#include <map>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include "tether/config_value.hpp"
 
 #include "tether/packet.hpp"
 #include "tether/params.hpp"
@@ -58,19 +63,57 @@ class InputDecl {
   int index_;
 };
 
+namespace detail {
+/// The parameter type a bound field of type T reads as.
+template <class T>
+constexpr ParamType param_type_of() {
+  if constexpr (std::is_same_v<T, bool>) return ParamType::Bool;
+  else if constexpr (std::is_integral_v<T>) return ParamType::Int;
+  else if constexpr (std::is_floating_point_v<T>) return ParamType::Double;
+  else if constexpr (std::is_same_v<T, std::string>) return ParamType::String;
+  else if constexpr (std::is_same_v<T, std::vector<double>>) return ParamType::DoubleList;
+  else static_assert(sizeof(T) == 0, "bound parameters are bool, integers, floating point, "
+                                     "std::string or std::vector<double>");
+}
+/// A checked parameter value as the field's type.
+template <class T>
+T param_as(const ParamValue& v) {
+  if constexpr (std::is_same_v<T, bool>) return std::get<bool>(v);
+  else if constexpr (std::is_integral_v<T>) return static_cast<T>(std::get<int64_t>(v));
+  else if constexpr (std::is_floating_point_v<T>) {
+    if (auto* i = std::get_if<int64_t>(&v)) return static_cast<T>(*i);
+    return static_cast<T>(std::get<double>(v));
+  } else return std::get<T>(v);
+}
+template <class T, class D>
+ParamValue param_default(const D& d) {
+  if constexpr (std::is_same_v<T, bool>) return static_cast<bool>(d);
+  else if constexpr (std::is_integral_v<T>) return static_cast<int64_t>(d);
+  else if constexpr (std::is_floating_point_v<T>) return static_cast<double>(d);
+  else return T(d);
+}
+}  // namespace detail
+
 class Spec {
  public:
+  Spec() = default;
+  /// `configured`: the parameters the graph sets for this node, readable in declare() so that
+  /// ports can follow them (see config()); null for tools that only inspect a plugin.
+  explicit Spec(const std::map<std::string, ConfigValue>* configured) : configured_(configured) {}
+
   /// One-line description shown by `tether plugins` and `tether inspect`.
   void doc(std::string text) { doc_ = std::move(text); }
 
   template <class T>
   InputDecl<T> input(std::string name, std::string doc) {
+    check_new_port(inputs_, name, "input");
     inputs_.push_back(PortSpec{std::move(name), MessageTraits<T>::name, std::move(doc)});
     return InputDecl<T>(&inputs_.back(), static_cast<int>(inputs_.size()) - 1);
   }
 
   template <class T>
   Output<T> output(std::string name, std::string doc) {
+    check_new_port(outputs_, name, "output");
     PortSpec p{std::move(name), MessageTraits<T>::name, std::move(doc)};
     p.is_input = false;
     outputs_.push_back(std::move(p));
@@ -93,6 +136,30 @@ class Spec {
   ParamDecl param(std::string name, std::string def, std::string doc);
   ParamDecl param(std::string name, std::vector<double> def, std::string doc);
 
+  /// A parameter bound to a member: `s.param("kp", &kp_, 1.5, "P gain").range(0, 10)`.
+  /// The field holds the default at once, and the checked value before start(); a dynamic()
+  /// parameter's field is rewritten between two process() calls when it changes.
+  template <class T, class D>
+  ParamDecl param(std::string name, T* field, const D& def, std::string doc) {
+    constexpr ParamType type = detail::param_type_of<T>();
+    ParamValue dv = detail::param_default<T>(def);
+    *field = detail::param_as<T>(dv);
+    ParamDecl d = add_param(std::move(name), type, std::move(dv), std::move(doc));
+    params_.back().bind = [field](const ParamValue& v) { *field = detail::param_as<T>(v); };
+    return d;
+  }
+
+  ParamDecl param(std::string name, std::vector<double>* field, std::vector<double> def,
+                  std::string doc);
+
+  /// What the graph file sets for parameter `name`, read during declare(), before parameters
+  /// are checked: `def` when it is not set (or not readable as T; the check reports that).
+  /// T is bool, int, int64_t, double or std::string.
+  template <class T>
+  T config(const std::string& name, T def) const;
+  /// The raw configured value, or null.
+  const ConfigValue* configured(const std::string& name) const;
+
   /// Combine several trigger inputs by stamp; tolerance for Approximate, in seconds.
   void sync(SyncPolicy policy, double tolerance_s = 0.0) {
     sync_ = policy;
@@ -110,9 +177,15 @@ class Spec {
   SyncPolicy sync_policy() const { return sync_; }
   int64_t sync_tolerance_ns() const { return tolerance_ns_; }
   bool is_source() const { return inputs_.empty(); }
+  /// Runtime side: the configuration is only read during declare().
+  void clear_config() { configured_ = nullptr; }
 
  private:
   ParamDecl add_param(std::string name, ParamType type, ParamValue def, std::string doc);
+  static void check_new_port(const std::deque<PortSpec>& ports, const std::string& name,
+                             const char* kind);
+
+  const std::map<std::string, ConfigValue>* configured_ = nullptr;
 
   std::string doc_;
   // deques: declarations hand out pointers that must stay valid while more are added.
@@ -121,5 +194,16 @@ class Spec {
   SyncPolicy sync_ = SyncPolicy::Exact;
   int64_t tolerance_ns_ = 0;
 };
+
+template <>
+bool Spec::config<bool>(const std::string& name, bool def) const;
+template <>
+int64_t Spec::config<int64_t>(const std::string& name, int64_t def) const;
+template <>
+int Spec::config<int>(const std::string& name, int def) const;
+template <>
+double Spec::config<double>(const std::string& name, double def) const;
+template <>
+std::string Spec::config<std::string>(const std::string& name, std::string def) const;
 
 }  // namespace tether

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/tracking.hpp>
 #include <opencv2/videoio.hpp>
+#include <tether/testing.hpp>
 #include <tether/registry.hpp>
 #include <tether/types.hpp>
 
@@ -74,43 +75,26 @@ std::vector<cv::Mat> load_frames(const std::string& input, int count, cv::Size s
   return out;
 }
 
-// Feeds one node by hand, the way a scheduler would, keeping what it sends.
-class DirectEmitter : public Emitter {
+// The detector node in the runtime's own runner (tether/testing.hpp), one frame at a time.
+class DetectorRun {
  public:
-  void emit(int output, Packet p) override { last[output] = std::move(p); }
-  bool stopping() const override { return false; }
-  bool deterministic() const override { return true; }
-  void sleep_until(int64_t) override {}
-  std::map<int, Packet> last;
-};
-
-class NodeHarness {
- public:
-  NodeHarness(const std::string& plugin, const std::map<std::string, ParamValue>& overrides) {
-    node_ = PluginRegistry::global().create(plugin);
-    if (!node_) throw std::runtime_error("plugin '" + plugin + "' not found (is it built?)");
-    node_->declare(spec_);
-    Params p;
-    for (const auto& ps : spec_.params()) p.set(ps.name, ps.default_value);
-    for (const auto& [k, v] : overrides) p.set(k, v);
-    node_->start(p);
-  }
-  ~NodeHarness() { node_->stop(); }
+  explicit DetectorRun(const testing::ParamMap& params)
+      : h_(testing::Harness::node("colour_person_detector", params)) {}
+  ~DetectorRun() { h_.finish(); }
   // Runs process() once with `image` (and `window` when given); returns the sent Target.
   std::shared_ptr<const Target> run(const std::shared_ptr<const Image>& image, int64_t stamp,
                                     const std::shared_ptr<const Window>& window) {
-    Context ctx("det", &emitter_, spec_.inputs().size(), spec_.outputs().size());
-    ctx.inputs()[spec_.find_input("image")] = Packet::of<Image>(image, stamp);
-    if (window) ctx.inputs()[spec_.find_input("window")] = Packet::of<Window>(window, stamp);
-    ctx.set_stamp(stamp);
-    node_->process(ctx);
-    return emitter_.last[spec_.find_output("target")].as<Target>();
+    if (window) h_.feed_packet("window", Packet::of<Window>(window, stamp, seq_));
+    h_.feed_packet("image", Packet::of<Image>(image, stamp, seq_++));
+    if (!h_.run()) throw std::runtime_error(h_.error());
+    auto sent = h_.outputs<Target>("target");
+    h_.clear_outputs();
+    return sent.empty() ? nullptr : sent.back().value;
   }
 
  private:
-  std::unique_ptr<Node> node_;
-  Spec spec_;
-  DirectEmitter emitter_;
+  testing::Harness h_;
+  uint64_t seq_ = 0;
 };
 
 void run_bench(const BenchColourArgs& a) {
@@ -147,7 +131,7 @@ void run_bench(const BenchColourArgs& a) {
       fail(2);
     }
   }
-  std::map<std::string, ParamValue> params;
+  testing::ParamMap params;
   if (!a.model_file.empty()) {
     params["model_file"] = a.model_file;
   } else {
@@ -169,7 +153,7 @@ void run_bench(const BenchColourArgs& a) {
   std::vector<double> full_ms;
   int full_found = 0;
   {
-    NodeHarness det("colour_person_detector", params);
+    DetectorRun det(params);
     det.run(images[0], 0, nullptr);  // first frame: models fitted from the box, not timed
     for (size_t i = 1; i < images.size(); ++i) {
       const double t0 = now_ms();
@@ -182,7 +166,7 @@ void run_bench(const BenchColourArgs& a) {
   std::vector<double> kalman_ms, window_ms;
   int window_found = 0;
   {
-    NodeHarness det("colour_person_detector", params);
+    DetectorRun det(params);
     filters::KalmanCv kf(filters::KalmanCvModel{});
     cv::Size2d person(box[2] * sx, box[3] * sy);
     int misses = 0;

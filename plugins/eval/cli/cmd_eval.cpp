@@ -107,18 +107,17 @@ Run run_graph(const Args& a, const video::OtbSequence& seq, size_t frames) {
       }
   if (!source)
     bad_input(a.graph + ": no otb_source or video_source node to feed the sequence into");
-  source->params["path"] = YAML::Node(seq.dir);
-  source->params["realtime"] = YAML::Node(false);
-  source->params["loop"] = YAML::Node(false);
-  source->params["first_frame"] = YAML::Node(1);
-  source->params["max_frames"] = YAML::Node(static_cast<int>(frames));
+  source->params["path"] = tether::ConfigValue(seq.dir);
+  source->params["realtime"] = tether::ConfigValue(false);
+  source->params["loop"] = tether::ConfigValue(false);
+  source->params["first_frame"] = tether::ConfigValue(1);
+  source->params["max_frames"] = tether::ConfigValue(static_cast<int>(frames));
   double fps = 30;
-  if (source->params.count("fps")) fps = source->params["fps"].as<double>(30);
+  if (source->params.count("fps") && !source->params["fps"].to_double(fps)) fps = 30;
 
   // Initialise from the first ground-truth box (detectors that take one declare init_box).
   const cv::Rect2d b = seq.truth[0];
-  YAML::Node box(YAML::NodeType::Sequence);
-  for (double v : {b.x, b.y, b.width, b.height}) box.push_back(v);
+  const tether::ConfigValue box(std::vector<double>{b.x, b.y, b.width, b.height});
   std::set<std::string> sinks{"overlay_video_writer", "target_csv_writer", "command_log",
                               "otb_source"};
   std::vector<std::string> overlays;
@@ -129,14 +128,14 @@ Run run_graph(const Args& a, const video::OtbSequence& seq, size_t frames) {
     }
     // Recordings of the graph go to the output folder, not where the graph file says.
     if (n.plugin == "overlay_video_writer")
-      n.params["path"] = YAML::Node((fs::path(a.out) / (n.name + ".avi")).string());
+      n.params["path"] = tether::ConfigValue((fs::path(a.out) / (n.name + ".avi")).string());
     if (n.plugin == "overlay_video_writer" &&
         std::none_of(g.edges.begin(), g.edges.end(), [&](const EdgeDesc& e) {
           return e.to_node == n.name && e.to_port == "truth";
         }))
       overlays.push_back(n.name);  // show the ground truth on the overlay too
     else if (n.plugin == "target_csv_writer" || n.plugin == "command_log")
-      n.params["path"] = YAML::Node((fs::path(a.out) / (n.name + ".csv")).string());
+      n.params["path"] = tether::ConfigValue((fs::path(a.out) / (n.name + ".csv")).string());
   }
 
   const std::string source_name = source->name;  // add_edge may move the nodes
@@ -148,8 +147,8 @@ Run run_graph(const Args& a, const video::OtbSequence& seq, size_t frames) {
                         "Target output with --output NODE.PORT");
   const std::string tracker = fs::path(a.graph).stem().string();
   NodeDesc& col = g.add_node(kCollector, kCollector);
-  col.params["total"] = YAML::Node(static_cast<int>(frames));
-  col.params["label"] = YAML::Node(tracker);
+  col.params["total"] = tether::ConfigValue(static_cast<int>(frames));
+  col.params["label"] = tether::ConfigValue(tracker);
   g.add_edge(output, std::string(kCollector) + ".target");
 
   auto graph = build_graph(g, PluginRegistry::global(), d);
