@@ -88,4 +88,9 @@ grep -q "^hello from image_brightness (.*libimage_brightness.so): .* at least 50
   || { echo "FAIL: hello-brightness printed: $(cat "$work/hello")"; exit 1; }
 set +e; "$work/prefix/bin/tether" hello-brightness --min-level 300 > /dev/null 2>&1; rc=$?; set -e
 [ $rc -eq 2 ] || { echo "FAIL: hello-brightness --min-level 300 exited $rc, not 2"; exit 1; }
-echo "out-of-tree plugin and subcommand built against the installed tether and ran"
+# The package's own test of its plugin (GoogleTest with tether/testing.hpp), against the install.
+ctest --test-dir "$work/plugin" --output-on-failure > "$work/ctest" 2>&1 \
+  || { echo "FAIL: the example plugin's test failed:"; cat "$work/ctest"; exit 1; }
+grep -q "100% tests passed, 0 tests failed out of 1" "$work/ctest" \
+  || { echo "FAIL: the example plugin's test did not run:"; cat "$work/ctest"; exit 1; }
+echo "out-of-tree plugin, its test and its subcommand built against the installed tether and ran"

@@ -1,5 +1,5 @@
 // Drops frames that are too dark to track in: forwards an image only when its mean grey
-// level is at least `min_level`.
+// level is at least `min_level`, which may be turned while the graph runs.
 #include <opencv2/core.hpp>
 #include <tether/plugin.hpp>
 #include <tether/types.hpp>
@@ -10,9 +10,10 @@ class ImageBrightness : public tether::Node {
     s.doc("Forwards images whose mean level is at least min_level.");
     in_ = s.input<tether::Image>("image", "camera frame");
     out_ = s.output<tether::Image>("image", "the frames bright enough");
-    s.param("min_level", 40.0, "darkest mean level kept (0-255)").range(0, 255);
+    s.param("min_level", &min_level_, 40.0, "darkest mean level kept (0-255)")
+        .range(0, 255)
+        .dynamic();
   }
-  void start(const tether::Params& p) override { min_level_ = p.get<double>("min_level"); }
   void process(tether::Context& ctx) override {
     auto img = ctx.get(in_);
     cv::Scalar m = cv::mean(img->pixels);
@@ -22,7 +23,7 @@ class ImageBrightness : public tether::Node {
  private:
   tether::Input<tether::Image> in_;
   tether::Output<tether::Image> out_;
-  double min_level_ = 40;
+  double min_level_;
 };
 
 TETHER_PLUGIN(ImageBrightness, "image_brightness")
