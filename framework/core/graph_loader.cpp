@@ -1,9 +1,14 @@
 // Reads YAML graph files (with includes and overrides) into a GraphDesc, keeping the file,
 // line and column of every node, edge and parameter for error messages.
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <cctype>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <set>
 #include <unordered_map>
 
@@ -100,27 +105,92 @@ class Loader {
                                       "through other files); remove one of the includes");
       return;
     }
-    if (!fs::is_regular_file(path, ec)) {
-      diags_.error(included_from, included_from.file.empty()
-                                      ? "cannot open graph file '" + path + "': no such file"
-                                      : "cannot open included graph file '" + path +
-                                            "': no such file (paths are relative to the "
-                                            "including file)");
+    const std::string what = included_from.file.empty() ? "graph file" : "included graph file";
+    fs::file_status st = fs::status(path, ec);
+    if (!fs::is_regular_file(st)) {
+      std::string why = !fs::exists(st)          ? "no such file"
+                        : fs::is_directory(st)   ? "it is a directory, not a file"
+                        : fs::is_fifo(st)        ? "it is a FIFO, not a regular file"
+                        : fs::is_character_file(st) || fs::is_block_file(st)
+                            ? "it is a device, not a regular file"
+                            : "it is not a regular file";
+      diags_.error(included_from,
+                   "cannot open " + what + " '" + path + "': " + why +
+                       (included_from.file.empty() ? ""
+                                                   : " (paths are relative to the including file)"));
+      return;
+    }
+    std::ifstream in(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) {
+      diags_.error(included_from, "cannot read " + what + " '" + path + "'");
       return;
     }
     YAML::Node root;
-    try {
-      root = YAML::LoadFile(path);
-    } catch (const YAML::ParserException& e) {
-      diags_.error({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
-      return;
-    } catch (const YAML::Exception& e) {
-      diags_.error({path, 0, 0}, std::string("cannot read graph file: ") + e.what());
-      return;
-    }
+    if (!parse(text, path, root)) return;
     active_.insert(key);
     read_root(root, path, out);
     active_.erase(key);
+  }
+
+  /// One YAML document, with the syntax errors placed.
+  bool parse(const std::string& text, const std::string& file, YAML::Node& root) {
+    std::vector<YAML::Node> docs;
+    try {
+      docs = YAML::LoadAll(text);
+    } catch (const YAML::DeepRecursion& e) {
+      diags_.error({file, e.mark.line + 1, e.mark.column + 1},
+                   "the YAML is nested too deeply (more than " + std::to_string(e.depth()) +
+                       " levels); a graph file needs a few");
+      return false;
+    } catch (const YAML::ParserException& e) {
+      diags_.error({file, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+      return false;
+    } catch (const YAML::Exception& e) {
+      diags_.error({file, 0, 0}, std::string("cannot read graph file: ") + e.what());
+      return false;
+    }
+    if (docs.size() > 1) {
+      diags_.error(at(file, docs[1]), "a graph file holds one YAML document, but a second one "
+                                      "starts here (after '---'), which would be ignored; merge "
+                                      "it into the first or put it in a file of its own");
+      return false;
+    }
+    root = docs.empty() ? YAML::Node() : docs[0];
+    return true;
+  }
+
+  /// YAML readers keep only one value of a repeated key: each repetition is an error.
+  /// Returns the places of the repeated keys, which readers then skip (the first one counts).
+  std::set<std::pair<int, int>> unique_keys(const YAML::Node& map, const std::string& file,
+                                            const std::string& where) {
+    std::set<std::pair<int, int>> repeated;
+    std::map<std::string, Location> seen;
+    for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) continue;
+      Location l = at(file, kv.first);
+      auto [it, fresh] = seen.emplace(kv.first.Scalar(), l);
+      if (fresh) continue;
+      repeated.insert({l.line, l.column});
+      diags_.error(l, "key '" + kv.first.Scalar() + "' " + where + " is given twice (first at " +
+                          it->second.file + ":" + std::to_string(it->second.line) + ":" +
+                          std::to_string(it->second.column) +
+                          "); only one would be read: merge them into one");
+    }
+    return repeated;
+  }
+  static bool skipped(const std::set<std::pair<int, int>>& repeated, const std::string& file,
+                      const YAML::Node& key) {
+    Location l = at(file, key);
+    return repeated.count({l.line, l.column}) != 0;
+  }
+
+  /// Node and thread names: letters, digits, '_' and '-', starting with a letter or '_'.
+  static bool is_identifier(const std::string& s) {
+    if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+    for (char c : s)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+    return s.find("->") == std::string::npos;
   }
 
   void read_root(const YAML::Node& root, const std::string& file, GraphDesc& out) {
@@ -129,6 +199,7 @@ class Loader {
       diags_.error(at(file, root), "a graph file is a map with 'nodes' and 'edges' keys");
       return;
     }
+    unique_keys(root, file, "at the top level");
     static const std::vector<std::string> keys = {"include", "nodes", "edges", "defaults",
                                                   "description"};
     for (const auto& kv : root) {
@@ -159,6 +230,7 @@ class Loader {
       if (!d.IsMap()) {
         diags_.error(at(file, d), "'defaults' is a map, e.g. {policy: drop-oldest, depth: 4}");
       } else {
+        unique_keys(d, file, "in defaults");
         for (const auto& kv : d) {
           auto k = kv.first.as<std::string>();
           if (k == "policy") read_policy(kv.second, file, policy);
@@ -181,8 +253,10 @@ class Loader {
       NodeDesc n;
       n.name = kv.first.as<std::string>();
       n.where = at(file, kv.first);
-      if (n.name.find('.') != std::string::npos || n.name.empty()) {
-        diags_.error(n.where, "node name '" + n.name + "' must be non-empty and contain no '.'");
+      if (!is_identifier(n.name)) {
+        diags_.error(n.where, "node name '" + n.name + "' is not a name: use letters, digits, "
+                              "'_' and '-', starting with a letter or '_' (no '.', spaces or "
+                              "quotes)");
         continue;
       }
       const YAML::Node& body = kv.second;
@@ -190,19 +264,27 @@ class Loader {
         diags_.error(at(file, body), "node '" + n.name + "' needs a map: {plugin: NAME, params: {...}}");
         continue;
       }
+      const auto repeated = unique_keys(body, file, "of node '" + n.name + "'");
       for (const auto& f : body) {
+        if (skipped(repeated, file, f.first)) continue;
         auto k = f.first.as<std::string>();
         if (k == "plugin") {
           n.plugin = f.second.IsScalar() ? f.second.as<std::string>() : "";
         } else if (k == "thread") {
           n.thread = f.second.IsScalar() ? f.second.as<std::string>() : "";
+          if (!is_identifier(n.thread))
+            diags_.error(at(file, f.second), "thread of node '" + n.name + "' must be a name " +
+                                                 "(letters, digits, '_' and '-'), e.g. " +
+                                                 "thread: vision");
         } else if (k == "params") {
           if (!f.second.IsMap() && !f.second.IsNull()) {
             diags_.error(at(file, f.second), "'params' of node '" + n.name + "' is a map");
             continue;
           }
+          const auto dup = unique_keys(f.second, file, "in the params of node '" + n.name + "'");
           const std::string dir = folder_of(file);
           for (const auto& p : f.second) {
+            if (skipped(dup, file, p.first)) continue;
             auto pname = p.first.as<std::string>();
             n.params[pname] = expand_graph_dir(detail::from_yaml(p.second), dir);
             n.param_locations[pname] = at(file, p.first);
@@ -250,6 +332,7 @@ class Loader {
 
   void read_edges(const YAML::Node& edges, const std::string& file, QueuePolicy policy,
                   size_t depth, GraphDesc& out) {
+    if (edges.IsNull()) return;  // `edges:` with nothing under it
     if (!edges.IsSequence()) {
       diags_.error(at(file, edges), "'edges' is a list of 'a.out -> b.in' or {from, to}");
       return;
@@ -270,7 +353,9 @@ class Loader {
         from = trim(s.substr(0, arrow));
         to = trim(s.substr(arrow + 2));
       } else if (e.IsMap()) {
+        const auto repeated = unique_keys(e, file, "in an edge");
         for (const auto& kv : e) {
+          if (skipped(repeated, file, kv.first)) continue;
           auto k = kv.first.as<std::string>();
           if (k == "from") from = kv.second.as<std::string>("");
           else if (k == "to") to = kv.second.as<std::string>("");
@@ -311,22 +396,31 @@ class Loader {
 
 }  // namespace
 
+namespace {
+void require_nodes(const GraphDesc& g, size_t errors_before, Diagnostics& diags) {
+  if (g.nodes.empty() && diags.items().size() == errors_before)
+    diags.error({g.file, 1, 1}, "the graph has no nodes; add a 'nodes:' map of "
+                                "name: {plugin: NAME, params: {...}}");
+}
+}  // namespace
+
 GraphDesc load_graph_file(const std::string& path, Diagnostics& diags) {
   GraphDesc g;
   g.file = path;
+  size_t before = diags.items().size();
   Loader(diags).load_file(path, Location{}, g);
+  require_nodes(g, before, diags);
   return g;
 }
 
 GraphDesc load_graph_string(const std::string& yaml, const std::string& name, Diagnostics& diags) {
   GraphDesc g;
   g.file = name;
-  try {
-    YAML::Node root = YAML::Load(yaml);
-    Loader(diags).read_root(root, name, g);
-  } catch (const YAML::ParserException& e) {
-    diags.error({name, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
-  }
+  size_t before = diags.items().size();
+  Loader loader(diags);
+  YAML::Node root;
+  if (loader.parse(yaml, name, root)) loader.read_root(root, name, g);
+  require_nodes(g, before, diags);
   return g;
 }
 

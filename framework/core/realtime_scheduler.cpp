@@ -19,7 +19,10 @@ void worker_loop(std::vector<NodeRunner*> mine, Notifier& wake, RunShared& share
         did = true;
       } else {
         // A bounded batch so that nodes sharing the thread take turns.
-        for (int k = 0; k < 64 && r->try_fire(); ++k) did = true;
+        // Abandoning (second stop request, failure) is looked at between two messages.
+        for (int k = 0; k < 64 && !shared.abort.load(std::memory_order_relaxed) && r->try_fire();
+             ++k)
+          did = true;
       }
       if (!r->done) all_done = false;
     }

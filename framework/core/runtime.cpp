@@ -348,6 +348,10 @@ void RunSession::set_listener(ParamApplied listener) {
 
 }  // namespace detail
 
+static std::atomic<Runtime*> g_signal_runtime{nullptr};
+static std::atomic<int> g_signal_count{0};
+static std::atomic<int> g_first_signal{0};
+
 Runtime::Runtime(Graph& graph) : graph_(graph) {}
 Runtime::~Runtime() = default;
 
@@ -376,7 +380,9 @@ RunResult Runtime::run(const RunOptions& options) {
     session_ = nullptr;
   }
   session.stop();
-  return session.result(wall_s);
+  RunResult r = session.result(wall_s);
+  if (r.interrupted) r.signal = g_first_signal.load();
+  return r;
 }
 
 std::string Runtime::set_param(const std::string& node, const std::string& param,
@@ -411,18 +417,19 @@ void Runtime::set_param_listener(ParamListener listener) {
   listener_ = listener ? std::make_shared<ParamListener>(std::move(listener)) : nullptr;
 }
 
-static std::atomic<Runtime*> g_signal_runtime{nullptr};
-static std::atomic<int> g_signal_count{0};
 
-static void on_signal(int) {
+static void on_signal(int sig) {
+  int expected = 0;
+  g_first_signal.compare_exchange_strong(expected, sig);
   // Third signal: the graph does not stop; leave now.
-  if (g_signal_count.fetch_add(1) >= 2) _exit(130);
+  if (g_signal_count.fetch_add(1) >= 2) _exit(128 + sig);
   if (Runtime* rt = g_signal_runtime.load()) rt->request_stop();
 }
 
 void install_signal_handlers(Runtime* rt) {
   g_signal_runtime.store(rt);
   g_signal_count.store(0);
+  g_first_signal.store(0);
   struct sigaction sa {};
   sa.sa_handler = rt ? on_signal : SIG_DFL;
   sigemptyset(&sa.sa_mask);

@@ -71,4 +71,13 @@ set +e; wait $pid; rc=$?; set -e
 [ $rc -eq 130 ] || fail "SIGINT exit $rc: $(cat "$work/out")"
 grep -q "sink: .* messages" "$work/out" || fail "sink not stopped: $(cat "$work/out")"
 grep -q "stop requested" "$work/out" || fail "no stop message"
+
+# SIGTERM stops it the same way, with the conventional 128 + 15.
+"$tether" run "$work/endless.yaml" > "$work/out" 2>&1 &
+pid=$!
+sleep 1
+kill -TERM $pid
+set +e; wait $pid; rc=$?; set -e
+[ $rc -eq 143 ] || fail "SIGTERM exit $rc: $(cat "$work/out")"
+grep -q "sink: .* messages" "$work/out" || fail "sink not stopped on SIGTERM: $(cat "$work/out")"
 echo "cli: all checks passed"

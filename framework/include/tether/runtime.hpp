@@ -50,13 +50,15 @@ struct EdgeStats {
 struct RunResult {
   bool ok = true;
   bool interrupted = false;  ///< stopped by request (SIGINT/SIGTERM)
+  int signal = 0;            ///< the signal that asked for the stop (0: a call)
   std::string failed_node;
   std::string error;  ///< "node 'x' failed: what()"
   double wall_s = 0;
   std::vector<NodeStats> nodes;
   std::vector<EdgeStats> edges;
 
-  int exit_code() const { return !ok ? 1 : interrupted ? 130 : 0; }
+  /// 0 done, 1 failed, 128 + signal when a signal stopped it (SIGINT 130, SIGTERM 143).
+  int exit_code() const { return !ok ? 1 : interrupted ? 128 + (signal ? signal : 2) : 0; }
   std::string stats_table() const;
 };
 
