@@ -1,4 +1,6 @@
 #include <map>
+#include <string>
+#include <system_error>
 #include <thread>
 
 #include "schedulers.hpp"
@@ -63,8 +65,20 @@ void run_realtime(Runners& runners, RunShared& shared) {
     }
   }
   std::vector<std::thread> threads;
-  for (size_t g = 0; g < groups.size(); ++g)
-    threads.emplace_back(worker_loop, groups[g], std::ref(*wakers[g]), std::ref(shared));
+  for (size_t g = 0; g < groups.size(); ++g) {
+    try {
+      threads.emplace_back(worker_loop, groups[g], std::ref(*wakers[g]), std::ref(shared));
+    } catch (const std::system_error& e) {
+      // Out of threads (a process or memory limit): end the threads that started, cleanly.
+      shared.fail(groups[g].front()->gn.desc.name,
+                  "cannot start thread " + std::to_string(g + 1) + " of " +
+                      std::to_string(groups.size()) + " (" + e.what() +
+                      "): the system's limit on threads or memory (ulimit -u, ulimit -v, "
+                      "/proc/sys/kernel/threads-max) is reached; let nodes share threads "
+                      "with `thread: NAME` in the graph file");
+      break;
+    }
+  }
   for (auto& t : threads) t.join();
   std::lock_guard<std::mutex> lock(shared.wakers_mutex);
   shared.wakers.clear();

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <map>
 #include <set>
+#include <system_error>
 #include <thread>
 
 #include "run_session.hpp"
@@ -281,14 +282,23 @@ bool RunSession::round() {
 }
 
 void RunSession::run() {
-  Supervisor supervisor(shared_, runners_, graph_, queues_, stop_requests_, options_.watchdog_s);
+  std::unique_ptr<Supervisor> supervisor;
+  try {
+    supervisor = std::make_unique<Supervisor>(shared_, runners_, graph_, queues_, stop_requests_,
+                                              options_.watchdog_s);
+  } catch (const std::system_error& e) {
+    shared_.fail(graph_.nodes.empty() ? "(runtime)" : graph_.nodes[0].desc.name,
+                 std::string("cannot start the supervisor thread (") + e.what() +
+                     "): the system's limit on threads or memory is reached");
+    return;
+  }
   if (options_.deterministic) {
     while (round()) {
     }
   } else {
     run_realtime(runners_, shared_);
   }
-  interrupted_ = supervisor.interrupted();
+  interrupted_ = supervisor->interrupted();
 }
 
 void RunSession::stop() {
