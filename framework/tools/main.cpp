@@ -26,10 +26,12 @@ spdlog::level::level_enum early_log_level(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     if (std::strcmp(a, "--") == 0) break;
-    if (std::strcmp(a, "--verbose") == 0) ++verbose;
-    else if (std::strcmp(a, "--quiet") == 0) ++quiet;
-    else if (a[0] == '-' && a[1] != '-' && a[1] != '\0' && std::strspn(a + 1, "vq") == std::strlen(a + 1)) {
-      for (const char* c = a + 1; *c; ++c) (*c == 'v' ? verbose : quiet) += 1;
+    if (std::strcmp(a, "--verbose") == 0) {
+      ++verbose;
+    } else if (std::strcmp(a, "--quiet") == 0) {
+      ++quiet;
+    } else if (a[0] == '-' && a[1] != '\0' && a[std::strspn(a + 1, "vq") + 1] == '\0') {
+      for (const char* c = a + 1; *c; ++c) ++(*c == 'v' ? verbose : quiet);  // -v, -vv, -q
     }
   }
   return log_level(verbose, quiet);
