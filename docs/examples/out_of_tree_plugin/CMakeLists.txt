@@ -16,5 +16,5 @@ if(GTest_FOUND)
   target_link_libraries(image_brightness_test PRIVATE tether::msgs GTest::gtest_main)
   add_test(NAME image_brightness_test COMMAND image_brightness_test)
   set_tests_properties(image_brightness_test PROPERTIES
-    ENVIRONMENT "TETHER_PLUGIN_PATH=${TETHER_PLUGIN_OUTPUT_DIR}")
+    ENVIRONMENT "TETHER_PLUGIN_PATH=$<TARGET_FILE_DIR:image_brightness>")
 endif()
