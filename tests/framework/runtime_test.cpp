@@ -24,7 +24,6 @@ std::unique_ptr<Graph> make(const std::string& yaml) {
 }
 
 RunResult run(Graph& g, bool deterministic) {
-  tt::journal().clear();
   Runtime rt(g);
   RunOptions o;
   o.deterministic = deterministic;
@@ -32,10 +31,33 @@ RunResult run(Graph& g, bool deterministic) {
   return rt.run(o);
 }
 
-std::vector<int64_t> values(const std::string& node) {
+// A node lives for one run: what it saw is read from the instance of the latest run.
+
+/// What recorder `node` received in the latest run.
+const std::vector<tt::Seen>& seen(const Graph& g, const std::string& node = "rec") {
+  static const std::vector<tt::Seen> none;
+  auto* r = dynamic_cast<tt::Recorder*>(g.node(node));
+  if (!r) {
+    ADD_FAILURE() << "node '" << node << "' is not a t_recorder instance";
+    return none;
+  }
+  return r->seen;
+}
+
+std::vector<int64_t> values(const Graph& g, const std::string& node = "rec") {
   std::vector<int64_t> v;
-  for (const auto& s : tt::journal().seen[node]) v.push_back(s.v);
+  for (const auto& s : seen(g, node)) v.push_back(s.v);
   return v;
+}
+
+/// How often the latest run's instance of `node` was stopped.
+int stops(const Graph& g, const std::string& node) {
+  auto* n = dynamic_cast<tt::CountsStops*>(g.node(node));
+  if (!n) {
+    ADD_FAILURE() << "node '" << node << "' does not count its stops";
+    return -1;
+  }
+  return n->stops;
 }
 
 const char* kChain = R"(
@@ -54,15 +76,15 @@ TEST_P(BothSchedulers, BlockingEdgesDeliverEverythingInOrder) {
   auto g = make(kChain);
   RunResult r = run(*g, GetParam());
   ASSERT_TRUE(r.ok) << r.error;
-  auto v = values("rec");
+  auto v = values(*g);
   ASSERT_EQ(v.size(), 200u);
   for (int i = 0; i < 200; ++i) EXPECT_EQ(v[i], 2 * i);
-  const auto& seen = tt::journal().seen["rec"];
-  EXPECT_EQ(seen[5].stamp, 5 * 10'000'000);  // the stamp travels with the message
-  EXPECT_EQ(seen[5].seq, 5u);
-  EXPECT_EQ(tt::journal().stops["counter"], 1);
-  EXPECT_EQ(tt::journal().stops["scale"], 1);
-  EXPECT_EQ(tt::journal().stops["recorder"], 1);
+  const auto& rec = seen(*g);
+  EXPECT_EQ(rec[5].stamp, 5 * 10'000'000);  // the stamp travels with the message
+  EXPECT_EQ(rec[5].seq, 5u);
+  EXPECT_EQ(stops(*g, "count"), 1);
+  EXPECT_EQ(stops(*g, "double"), 1);
+  EXPECT_EQ(stops(*g, "rec"), 1);
   ASSERT_EQ(r.nodes.size(), 3u);
   EXPECT_EQ(r.nodes[2].messages, 200u);
   EXPECT_EQ(r.edges[1].delivered, 200u);
@@ -84,7 +106,7 @@ edges:
 )");
   RunResult r = run(*g, GetParam());
   ASSERT_TRUE(r.ok) << r.error;
-  auto v = values("rec");
+  auto v = values(*g);
   ASSERT_EQ(v.size(), 10u);
   for (int k = 0; k < 10; ++k) EXPECT_EQ(v[k], 2 * k * 1000 + k);
   EXPECT_EQ(r.edges[0].dropped, 9u);  // a's odd messages (the last one is left at the end)
@@ -105,10 +127,10 @@ edges:
 )");
   RunResult r = run(*g, GetParam());
   ASSERT_TRUE(r.ok) << r.error;
-  auto v = values("rec");
+  auto v = values(*g);
   ASSERT_EQ(v.size(), 10u);
   for (int k = 0; k < 10; ++k) EXPECT_EQ(v[k], k * 1000 + k);
-  EXPECT_EQ(tt::journal().seen["rec"][3].stamp, 33'000'000);  // the newest of the set
+  EXPECT_EQ(seen(*g)[3].stamp, 33'000'000);  // the newest of the set
 }
 
 TEST_P(BothSchedulers, AnySyncFiresOncePerMessage) {
@@ -125,7 +147,7 @@ edges:
 )");
   RunResult r = run(*g, GetParam());
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_EQ(values("rec").size(), 8u);
+  EXPECT_EQ(values(*g).size(), 8u);
 }
 
 TEST_P(BothSchedulers, DelayedFeedbackEdgeReachesTheLatestInput) {
@@ -143,16 +165,16 @@ edges:
 )");
   RunResult r = run(*g, GetParam());
   ASSERT_TRUE(r.ok) << r.error;
-  const auto& seen = tt::journal().seen["rec"];
-  ASSERT_EQ(seen.size(), 50u);
+  const auto& rec = seen(*g);
+  ASSERT_EQ(rec.size(), 50u);
   if (GetParam()) {
-    EXPECT_EQ(seen[0].hint, -1);  // nothing fed back yet
+    EXPECT_EQ(rec[0].hint, -1);  // nothing fed back yet
     // Deterministic: the value fed back is always the previous message's.
-    for (size_t i = 1; i < seen.size(); ++i) EXPECT_EQ(seen[i].hint, seen[i - 1].v) << i;
+    for (size_t i = 1; i < rec.size(); ++i) EXPECT_EQ(rec[i].hint, rec[i - 1].v) << i;
   } else {
     // Real time: the newest value fed back so far, which only moves forward.
-    for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i].hint, seen[i - 1].hint);
-    EXPECT_GE(seen.back().hint, 0);
+    for (size_t i = 1; i < rec.size(); ++i) EXPECT_GE(rec[i].hint, rec[i - 1].hint);
+    EXPECT_GE(rec.back().hint, 0);
   }
 }
 
@@ -171,10 +193,10 @@ edges:
   EXPECT_EQ(r.failed_node, "double");
   EXPECT_EQ(r.error, "node 'double' failed: bad value 17");
   EXPECT_EQ(r.exit_code(), 1);
-  EXPECT_EQ(tt::journal().stops["counter"], 1);
-  EXPECT_EQ(tt::journal().stops["scale"], 1);
-  EXPECT_EQ(tt::journal().stops["recorder"], 1);
-  EXPECT_LE(values("rec").size(), 17u);
+  EXPECT_EQ(stops(*g, "count"), 1);
+  EXPECT_EQ(stops(*g, "double"), 1);
+  EXPECT_EQ(stops(*g, "rec"), 1);
+  EXPECT_LE(values(*g).size(), 17u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Schedulers, BothSchedulers, ::testing::Values(true, false),
@@ -194,11 +216,11 @@ edges:
   - join.sum -> double.in
   - double.out -> rec.value
 )");
-  run(*g, true);
-  auto first = tt::journal().seen["rec"];
+  ASSERT_TRUE(run(*g, true).ok);
+  const std::vector<tt::Seen> first = seen(*g);  // a copy: the next run has a new recorder
   for (int k = 0; k < 3; ++k) {
-    run(*g, true);
-    const auto& again = tt::journal().seen["rec"];
+    ASSERT_TRUE(run(*g, true).ok);
+    const auto& again = seen(*g);
     ASSERT_EQ(again.size(), first.size());
     for (size_t i = 0; i < first.size(); ++i) {
       EXPECT_EQ(again[i].v, first[i].v);
@@ -217,7 +239,7 @@ edges:
 )");
   RunResult r = run(*g, false);
   ASSERT_TRUE(r.ok);
-  auto v = values("rec");
+  auto v = values(*g);
   EXPECT_LT(v.size(), 100u);  // the source is far faster than 2 ms per message
   EXPECT_GT(r.edges[0].dropped, 100u);
   EXPECT_EQ(v.size() + r.edges[0].dropped, 200u);  // each message either delivered or counted
@@ -236,7 +258,7 @@ edges:
 )");
   RunResult r = run(*g, false);
   ASSERT_TRUE(r.ok);
-  EXPECT_EQ(values("rec").back(), 99);
+  EXPECT_EQ(values(*g).back(), 99);
   EXPECT_EQ(r.edges[0].max_depth, 1u);
   EXPECT_GT(r.edges[0].dropped, 50u);
 }
@@ -251,7 +273,7 @@ edges:
 )");
   RunResult r = run(*g, false);
   ASSERT_TRUE(r.ok);
-  EXPECT_EQ(values("rec").size(), 100u);
+  EXPECT_EQ(values(*g).size(), 100u);
   EXPECT_LE(r.edges[0].max_depth, 3u);
 }
 
@@ -263,7 +285,6 @@ nodes:
 edges:
   - count.value -> rec.value
 )");
-  tt::journal().clear();
   Runtime rt(*g);
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -276,10 +297,10 @@ edges:
   EXPECT_TRUE(r.interrupted);
   EXPECT_EQ(r.exit_code(), 130);
   EXPECT_LT(r.wall_s, 5.0);
-  auto v = values("rec");
+  auto v = values(*g);
   EXPECT_GT(v.size(), 10u);
   EXPECT_EQ(v.size(), r.edges[0].delivered);  // drained: nothing sent was lost
-  EXPECT_EQ(tt::journal().stops["recorder"], 1);
+  EXPECT_EQ(stops(*g, "rec"), 1);
 }
 
 TEST(RealTimeScheduler, StartFailureStopsTheNodesAlreadyStarted) {
@@ -293,7 +314,7 @@ edges:
   RunResult r = run(*g, false);
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.error, "node 'bad' failed: start: device missing");
-  EXPECT_EQ(tt::journal().stops["counter"], 1);
+  EXPECT_EQ(stops(*g, "count"), 1);
 }
 
 TEST(RealTimeScheduler, WatchdogNamesTheStuckNodeAndTheFullEdge) {
@@ -310,14 +331,13 @@ edges:
   auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
   auto previous = spdlog::default_logger();
   spdlog::set_default_logger(std::make_shared<spdlog::logger>("capture", sink));
-  tt::journal().clear();
   Runtime rt(*g);
   RunOptions o;
   o.watchdog_s = 0.3;
   RunResult r = rt.run(o);
   spdlog::set_default_logger(previous);
   EXPECT_TRUE(r.ok);
-  EXPECT_EQ(values("rec").size(), 50u);
+  EXPECT_EQ(values(*g).size(), 50u);
   std::string text = log.str();
   EXPECT_NE(text.find("watchdog: node 'slow' (plugin 't_scale') has not returned from process()"),
             std::string::npos) << text;
@@ -327,7 +347,6 @@ edges:
 
 TEST(RealTimeScheduler, TraceIsChromeTraceEventJson) {
   auto g = make(kChain);
-  tt::journal().clear();
   Runtime rt(*g);
   RunOptions o;
   o.trace_path = ::testing::TempDir() + "/trace.json";

@@ -9,116 +9,78 @@
 
 namespace tt {
 
-Journal& journal() {
-  static Journal j;
-  return j;
+// t_counter
+void Counter::declare(tether::Spec& s) {
+  s.doc("test: counts up");
+  out_ = s.output<Value>("value", "the count");
+  s.param("count", 10, "how many").min(0);
+  s.param("step_ms", 10.0, "stamp step").min(0);
+  s.param("offset_ms", 0.0, "first stamp");
+  s.param("rate_hz", 0.0, "pace to this rate in real-time runs (0: as fast as possible)").min(0);
+}
+void Counter::start(const tether::Params& p) {
+  count_ = p.get<int64_t>("count");
+  step_ = static_cast<int64_t>(p.get<double>("step_ms") * 1e6);
+  offset_ = static_cast<int64_t>(p.get<double>("offset_ms") * 1e6);
+  rate_ = p.get<double>("rate_hz");
+  k_ = 0;
+  t0_ = tether::now_ns();
+}
+void Counter::process(tether::Context& ctx) {
+  if (k_ >= count_) {
+    ctx.finish();
+    return;
+  }
+  if (rate_ > 0) ctx.sleep_until(t0_ + static_cast<int64_t>(k_ * 1e9 / rate_));
+  if (ctx.stopping()) {
+    ctx.finish();
+    return;
+  }
+  ctx.set_stamp(offset_ + k_ * step_);
+  ctx.send(out_, Value{k_});
+  ++k_;
+}
+
+// t_recorder
+void Recorder::declare(tether::Spec& s) {
+  s.doc("test: records values");
+  in_ = s.input<Value>("value", "values to record");
+  hint_ = s.input<Value>("hint", "a fed-back value").latest().optional();
+  s.param("sleep_us", 0, "time spent per message").min(0);
+}
+void Recorder::start(const tether::Params& p) { sleep_us_ = p.get<int64_t>("sleep_us"); }
+void Recorder::process(tether::Context& ctx) {
+  if (sleep_us_) std::this_thread::sleep_for(std::chrono::microseconds(sleep_us_));
+  auto v = ctx.get(in_);
+  auto h = ctx.get(hint_);
+  seen.push_back({v->v, ctx.stamp_ns(), ctx.packet(in_).seq, h ? h->v : -1});
+}
+
+// t_scale
+void Scale::declare(tether::Spec& s) {
+  s.doc("test: multiplies");
+  in_ = s.input<Value>("in", "input");
+  out_ = s.output<Value>("out", "scaled");
+  s.param("factor", 2, "multiplier");
+  s.param("throw_at", -1, "value on which process() throws");
+  s.param("hang_ms", 0, "sleep this long on the first message").min(0);
+}
+void Scale::start(const tether::Params& p) {
+  factor_ = p.get<int64_t>("factor");
+  throw_at_ = p.get<int64_t>("throw_at");
+  hang_ms_ = p.get<int64_t>("hang_ms");
+}
+void Scale::process(tether::Context& ctx) {
+  auto v = ctx.get(in_);
+  if (v->v == throw_at_) throw std::runtime_error("bad value " + std::to_string(v->v));
+  if (hang_ms_ > 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(hang_ms_));
+    hang_ms_ = 0;
+  }
+  ctx.send(out_, Value{v->v * factor_});
 }
 
 namespace {
-
-void note_stop(const std::string& name) {
-  std::lock_guard<std::mutex> l(journal().m);
-  journal().stops[name]++;
-}
-
-/// Values 0..count-1 with stamps start + k*step; optional real-time pacing.
-class Counter : public tether::Node {
- public:
-  void declare(tether::Spec& s) override {
-    s.doc("test: counts up");
-    out_ = s.output<Value>("value", "the count");
-    s.param("count", 10, "how many").min(0);
-    s.param("step_ms", 10.0, "stamp step").min(0);
-    s.param("offset_ms", 0.0, "first stamp");
-    s.param("rate_hz", 0.0, "pace to this rate in real-time runs (0: as fast as possible)").min(0);
-  }
-  void start(const tether::Params& p) override {
-    count_ = p.get<int64_t>("count");
-    step_ = static_cast<int64_t>(p.get<double>("step_ms") * 1e6);
-    offset_ = static_cast<int64_t>(p.get<double>("offset_ms") * 1e6);
-    rate_ = p.get<double>("rate_hz");
-    k_ = 0;
-    t0_ = tether::now_ns();
-  }
-  void process(tether::Context& ctx) override {
-    if (k_ >= count_) {
-      ctx.finish();
-      return;
-    }
-    if (rate_ > 0) ctx.sleep_until(t0_ + static_cast<int64_t>(k_ * 1e9 / rate_));
-    if (ctx.stopping()) {
-      ctx.finish();
-      return;
-    }
-    ctx.set_stamp(offset_ + k_ * step_);
-    ctx.send(out_, Value{k_});
-    ++k_;
-  }
-  void stop() override { note_stop("counter"); }
-
- private:
-  tether::Output<Value> out_;
-  int64_t count_ = 0, step_ = 0, offset_ = 0, k_ = 0, t0_ = 0;
-  double rate_ = 0;
-};
-
-/// Records every value with its stamp, sequence number and latest hint.
-class Recorder : public tether::Node {
- public:
-  void declare(tether::Spec& s) override {
-    s.doc("test: records values");
-    in_ = s.input<Value>("value", "values to record");
-    hint_ = s.input<Value>("hint", "a fed-back value").latest().optional();
-    s.param("sleep_us", 0, "time spent per message").min(0);
-  }
-  void start(const tether::Params& p) override { sleep_us_ = p.get<int64_t>("sleep_us"); }
-  void process(tether::Context& ctx) override {
-    if (sleep_us_) std::this_thread::sleep_for(std::chrono::microseconds(sleep_us_));
-    auto v = ctx.get(in_);
-    auto h = ctx.get(hint_);
-    std::lock_guard<std::mutex> l(journal().m);
-    journal().seen[ctx.node_name()].push_back(
-        {v->v, ctx.stamp_ns(), ctx.packet(in_).seq, h ? h->v : -1});
-  }
-  void stop() override { note_stop("recorder"); }
-
- private:
-  tether::Input<Value> in_, hint_;
-  int64_t sleep_us_ = 0;
-};
-
-/// v -> v * factor; throws on the value `throw_at` (when >= 0).
-class Scale : public tether::Node {
- public:
-  void declare(tether::Spec& s) override {
-    s.doc("test: multiplies");
-    in_ = s.input<Value>("in", "input");
-    out_ = s.output<Value>("out", "scaled");
-    s.param("factor", 2, "multiplier");
-    s.param("throw_at", -1, "value on which process() throws");
-    s.param("hang_ms", 0, "sleep this long on the first message").min(0);
-  }
-  void start(const tether::Params& p) override {
-    factor_ = p.get<int64_t>("factor");
-    throw_at_ = p.get<int64_t>("throw_at");
-    hang_ms_ = p.get<int64_t>("hang_ms");
-  }
-  void process(tether::Context& ctx) override {
-    auto v = ctx.get(in_);
-    if (v->v == throw_at_) throw std::runtime_error("bad value " + std::to_string(v->v));
-    if (hang_ms_ > 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(hang_ms_));
-      hang_ms_ = 0;
-    }
-    ctx.send(out_, Value{v->v * factor_});
-  }
-  void stop() override { note_stop("scale"); }
-
- private:
-  tether::Input<Value> in_;
-  tether::Output<Value> out_;
-  int64_t factor_ = 2, throw_at_ = -1, hang_ms_ = 0;
-};
 
 /// a + b, with the synchronisation given by the template argument.
 template <tether::SyncPolicy P>
