@@ -1,70 +1,90 @@
-// pan_tilt_pd, base_rotation, face_area_speed, velocity_mux and command_log in graphs.
+// pan_tilt_pd, base_rotation, face_area_speed, velocity_mux and command_log, each on its own
+// (tether/testing.hpp's Harness, inputs fed one message at a time with their stamps), and
+// chained in small graphs.
 #include <gtest/gtest.h>
-#include <tether/graph.hpp>
-#include <tether/runtime.hpp>
+#include <tether/testing.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
-#include "../filters/scripted_nodes.hpp"
-#include "graph_run.hpp"
 #include "scratch.hpp"
+#include "targets.hpp"
 
 using namespace tether;
-using ttest::missed;
-using ttest::records;
-using ttest::script;
-using ttest::target_at;
+using tether::testing::Harness;
+using tether_test::missed;
+using tether_test::Stamped;
+using tether_test::target_at;
+using tether_test::TargetScript;
 
 namespace {
 
 constexpr int64_t kMs = 1'000'000;
 const double kDeg = M_PI / 180;
 
-/// script -> NODE(plugin, params) -> recorder(rec_plugin); returns the run result.
-RunResult run_chain(const std::string& plugin, const std::string& in_port,
-                    const std::map<std::string, std::string>& params, const std::string& rec) {
-  GraphDesc g;
-  g.add_node("src", "test_target_script");
-  auto& n = g.add_node("ctl", plugin);
-  for (const auto& [k, v] : params) n.params[k] = tether::ConfigValue::parse_yaml(v);
-  g.add_node("out", rec);
-  g.add_edge("src.target", "ctl." + in_port);
-  g.add_edge("ctl.command", "out.in");
-  records<PanTiltCommand>().clear();
-  records<VelocityCommand>().clear();
-  return tether_test::run_deterministic(g);
+/// What a controller sent, or why it did not run.
+template <class Command>
+struct Commands {
+  bool ok = false;
+  std::string error;  ///< invalid parameters, or the node's failure
+  std::vector<Command> sent;
+};
+
+/// Node `plugin` with `params` (YAML values, as a graph file writes them), `script` fed into
+/// `in_port`; what its `command` output sent.
+template <class Command, class In>
+Commands<Command> run_node(const std::string& plugin, const std::string& in_port,
+                           const std::vector<Stamped<In>>& script,
+                           const std::map<std::string, std::string>& params) {
+  tether::testing::ParamMap pm;
+  for (const auto& [k, v] : params) pm[k] = ConfigValue::parse_yaml(v);
+  Commands<Command> c;
+  std::optional<Harness> h;
+  try {
+    h.emplace(Harness::node(plugin, pm));
+  } catch (const std::invalid_argument& e) {
+    c.error = e.what();
+    return c;
+  }
+  tether_test::play(*h, in_port, script);
+  const RunResult r = h->finish();
+  c.ok = r.ok;
+  c.error = r.error;
+  for (const auto& m : h->outputs<Command>("command")) c.sent.push_back(*m);
+  return c;
 }
 
-std::vector<PanTiltCommand> pan_tilt() {
-  std::vector<PanTiltCommand> v;
-  for (auto& [s, c] : records<PanTiltCommand>()["out"]) v.push_back(c);
-  return v;
-}
-std::vector<VelocityCommand> velocity() {
-  std::vector<VelocityCommand> v;
-  for (auto& [s, c] : records<VelocityCommand>()["out"]) v.push_back(c);
-  return v;
+Commands<PanTiltCommand> pan_tilt(const TargetScript& script,
+                                  const std::map<std::string, std::string>& params = {}) {
+  return run_node<PanTiltCommand>("pan_tilt_pd", "target", script, params);
 }
 
-void steady_script(double x, double y, int n, double area = 400) {
-  script().clear();
+Commands<VelocityCommand> speed(const TargetScript& script,
+                                const std::map<std::string, std::string>& params = {}) {
+  return run_node<VelocityCommand>("face_area_speed", "target", script, params);
+}
+
+/// n targets at (x, y) with the given face area, 40 ms apart.
+TargetScript steady_script(double x, double y, int n, double area = 400) {
+  TargetScript script;
   for (int i = 0; i < n; ++i) {
     auto t = target_at(x, y);
     t.area = area;
-    script().push_back({i * 40 * kMs, t});
+    script.push_back({i * 40 * kMs, t});
   }
+  return script;
 }
 
 }  // namespace
 
 TEST(PanTiltPd, FaceAtTheReferenceGivesNoMotion) {
   // 640x480: the reference is (320, 480/5 = 96), 4/5 of the height from the bottom.
-  steady_script(320, 96, 5);
-  auto r = run_chain("pan_tilt_pd", "target", {}, "test_record_pan_tilt");
+  auto r = pan_tilt(steady_script(320, 96, 5));
   ASSERT_TRUE(r.ok) << r.error;
-  for (const auto& c : pan_tilt()) {
+  EXPECT_EQ(r.sent.size(), 5u);
+  for (const auto& c : r.sent) {
     EXPECT_NEAR(c.pan_rate, 0, 1e-12);
     EXPECT_NEAR(c.tilt_rate, 0, 1e-12);
     EXPECT_TRUE(c.rates);
@@ -73,15 +93,13 @@ TEST(PanTiltPd, FaceAtTheReferenceGivesNoMotion) {
 
 TEST(PanTiltPd, ProportionalStepMatchesThePinholeAngle) {
   // Face 100 px right of and 50 px below the reference; no derivative, no limits.
-  steady_script(420, 146, 3);
-  auto r = run_chain("pan_tilt_pd", "target",
-                     {{"kp_pan", "2"}, {"kd_pan", "0"}, {"kp_tilt", "1"}, {"kd_tilt", "0"},
-                      {"max_pan_accel", "1000"}, {"max_tilt_accel", "1000"},
-                      {"max_pan_rate", "100"}, {"max_tilt_rate", "100"}},
-                     "test_record_pan_tilt");
+  auto r = pan_tilt(steady_script(420, 146, 3),
+                    {{"kp_pan", "2"}, {"kd_pan", "0"}, {"kp_tilt", "1"}, {"kd_tilt", "0"},
+                     {"max_pan_accel", "1000"}, {"max_tilt_accel", "1000"},
+                     {"max_pan_rate", "100"}, {"max_tilt_rate", "100"}});
   ASSERT_TRUE(r.ok) << r.error;
   const double fx = 320 / std::tan(48.8 * kDeg / 2), fy = 240 / std::tan(37.6 * kDeg / 2);
-  const auto c = pan_tilt();
+  const auto& c = r.sent;
   ASSERT_EQ(c.size(), 3u);
   EXPECT_NEAR(c[0].pan_rate, -2 * std::atan(100 / fx), 1e-9);  // turn right: negative pan
   EXPECT_NEAR(c[0].tilt_rate, -1 * std::atan(50 / fy), 1e-9);  // face low: tilt down
@@ -90,12 +108,12 @@ TEST(PanTiltPd, ProportionalStepMatchesThePinholeAngle) {
 }
 
 TEST(PanTiltPd, RatesRespectSpeedAndAccelerationLimits) {
-  steady_script(630, 96, 40);  // far right: a large error
-  auto r = run_chain("pan_tilt_pd", "target",
-                     {{"kp_pan", "50"}, {"max_pan_rate", "0.5"}, {"max_pan_accel", "2.5"}},
-                     "test_record_pan_tilt");
+  // Far right: a large error.
+  auto r = pan_tilt(steady_script(630, 96, 40),
+                    {{"kp_pan", "50"}, {"max_pan_rate", "0.5"}, {"max_pan_accel", "2.5"}});
   ASSERT_TRUE(r.ok) << r.error;
-  const auto c = pan_tilt();
+  const auto& c = r.sent;
+  ASSERT_EQ(c.size(), 40u);
   EXPECT_NEAR(c[0].pan_rate, -2.5 / 30, 1e-9);  // first period: accel * default_period
   double prev = 0;
   for (const auto& k : c) {
@@ -107,22 +125,22 @@ TEST(PanTiltPd, RatesRespectSpeedAndAccelerationLimits) {
 }
 
 TEST(PanTiltPd, StopsAtThePanLimit) {
-  steady_script(630, 96, 60);
-  auto r = run_chain("pan_tilt_pd", "target",
-                     {{"kp_pan", "50"}, {"max_pan_accel", "1000"}, {"pan_limits", "[-0.2, 0.2]"}},
-                     "test_record_pan_tilt");
+  auto r = pan_tilt(steady_script(630, 96, 60),
+                    {{"kp_pan", "50"}, {"max_pan_accel", "1000"}, {"pan_limits", "[-0.2, 0.2]"}});
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_DOUBLE_EQ(pan_tilt().back().pan, -0.2);
-  EXPECT_DOUBLE_EQ(pan_tilt().back().pan_rate, 0);
+  ASSERT_EQ(r.sent.size(), 60u);
+  EXPECT_DOUBLE_EQ(r.sent.back().pan, -0.2);
+  EXPECT_DOUBLE_EQ(r.sent.back().pan_rate, 0);
 }
 
 TEST(PanTiltPd, LostTargetDeceleratesToRest) {
-  script().clear();
-  for (int i = 0; i < 10; ++i) script().push_back({i * 40 * kMs, target_at(600, 96)});
-  for (int i = 10; i < 30; ++i) script().push_back({i * 40 * kMs, missed()});
-  auto r = run_chain("pan_tilt_pd", "target", {{"max_pan_accel", "3"}}, "test_record_pan_tilt");
+  TargetScript script;
+  for (int i = 0; i < 10; ++i) script.push_back({i * 40 * kMs, target_at(600, 96)});
+  for (int i = 10; i < 30; ++i) script.push_back({i * 40 * kMs, missed()});
+  auto r = pan_tilt(script, {{"max_pan_accel", "3"}});
   ASSERT_TRUE(r.ok) << r.error;
-  const auto c = pan_tilt();
+  const auto& c = r.sent;
+  ASSERT_EQ(c.size(), 30u);
   EXPECT_LT(c[9].pan_rate, -0.1);
   EXPECT_GT(c[10].pan_rate, c[9].pan_rate);  // slowing, not jumping to zero
   EXPECT_LE(c[10].pan_rate - c[9].pan_rate, 3 * 0.04 + 1e-9);
@@ -132,126 +150,209 @@ TEST(PanTiltPd, LostTargetDeceleratesToRest) {
 TEST(PanTiltPd, GainsFileOverridesParams) {
   const auto p = std::filesystem::path(tether_test::scratch_path("pt_gains.yaml"));
   std::ofstream(p) << "pan: {kp: 0.5, kd: 0}\ntilt: {kp: 0.0, kd: 0}\n";
-  steady_script(420, 96, 2);
-  auto r = run_chain("pan_tilt_pd", "target",
-                     {{"gains_file", p.string()}, {"kp_pan", "9"}, {"max_pan_accel", "1000"},
-                      {"max_pan_rate", "100"}},
-                     "test_record_pan_tilt");
+  auto r = pan_tilt(steady_script(420, 96, 2),
+                    {{"gains_file", p.string()}, {"kp_pan", "9"}, {"max_pan_accel", "1000"},
+                     {"max_pan_rate", "100"}});
   ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_FALSE(r.sent.empty());
   const double fx = 320 / std::tan(48.8 * kDeg / 2);
-  EXPECT_NEAR(pan_tilt()[0].pan_rate, -0.5 * std::atan(100 / fx), 1e-9);
+  EXPECT_NEAR(r.sent[0].pan_rate, -0.5 * std::atan(100 / fx), 1e-9);
 
-  r = run_chain("pan_tilt_pd", "target", {{"gains_file", "/nonexistent/g.yaml"}},
-                "test_record_pan_tilt");
+  r = pan_tilt(steady_script(420, 96, 2), {{"gains_file", "/nonexistent/g.yaml"}});
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("/nonexistent/g.yaml"), std::string::npos) << r.error;
   std::ofstream(p) << "rotation: {kp: 1, ki: 0}\n";
-  r = run_chain("pan_tilt_pd", "target", {{"gains_file", p.string()}}, "test_record_pan_tilt");
+  r = pan_tilt(steady_script(420, 96, 2), {{"gains_file", p.string()}});
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("'pan' and 'tilt'"), std::string::npos) << r.error;
 }
 
 TEST(FaceAreaSpeed, DrivesTowardASmallFaceAndNeverReverses) {
   // Face area a quarter of the reference: twice as far, error sqrt(4) - 1 = 1.
-  steady_script(320, 96, 3, 100);
-  auto r = run_chain("face_area_speed", "target",
-                     {{"ref_area", "400"}, {"kp", "0.1"}, {"ki", "0"}, {"max_linear_accel", "100"}},
-                     "test_record_velocity");
+  auto r = speed(steady_script(320, 96, 3, 100),
+                 {{"ref_area", "400"}, {"kp", "0.1"}, {"ki", "0"}, {"max_linear_accel", "100"}});
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_NEAR(velocity()[0].linear, 0.1, 1e-12);
-  EXPECT_DOUBLE_EQ(velocity()[0].angular, 0);
+  ASSERT_EQ(r.sent.size(), 3u);
+  EXPECT_NEAR(r.sent[0].linear, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(r.sent[0].angular, 0);
 
-  steady_script(320, 96, 3, 1600);  // too close
-  r = run_chain("face_area_speed", "target", {{"ref_area", "400"}}, "test_record_velocity");
+  r = speed(steady_script(320, 96, 3, 1600), {{"ref_area", "400"}});  // too close
   ASSERT_TRUE(r.ok) << r.error;
-  for (const auto& v : velocity()) EXPECT_DOUBLE_EQ(v.linear, 0);
+  EXPECT_EQ(r.sent.size(), 3u);
+  for (const auto& v : r.sent) EXPECT_DOUBLE_EQ(v.linear, 0);
 }
 
 TEST(FaceAreaSpeed, TakesTheFirstAreaAsReferenceAndLimitsSpeed) {
-  script().clear();
+  TargetScript script;
   auto near_face = target_at(320, 96);
   near_face.area = 900;
-  script().push_back({0, near_face});
+  script.push_back({0, near_face});
   for (int i = 1; i < 60; ++i) {
     auto t = target_at(320, 96);
     t.area = 100;  // walked away: 3x the distance
-    script().push_back({i * 40 * kMs, t});
+    script.push_back({i * 40 * kMs, t});
   }
-  auto r = run_chain("face_area_speed", "target",
-                     {{"kp", "1"}, {"ki", "0.2"}, {"max_linear", "0.25"},
-                      {"max_linear_accel", "0.5"}},
-                     "test_record_velocity");
+  auto r = speed(script, {{"kp", "1"}, {"ki", "0.2"}, {"max_linear", "0.25"},
+                          {"max_linear_accel", "0.5"}});
   ASSERT_TRUE(r.ok) << r.error;
-  const auto v = velocity();
-  EXPECT_DOUBLE_EQ(v[0].linear, 0);  // at the reference
+  const auto& v = r.sent;
+  ASSERT_EQ(v.size(), 60u);
+  EXPECT_DOUBLE_EQ(v[0].linear, 0);            // at the reference
   EXPECT_NEAR(v[1].linear, 0.5 * 0.04, 1e-9);  // acceleration limited
   EXPECT_DOUBLE_EQ(v.back().linear, 0.25);     // speed limited (the paper's 25 cm/s)
 }
 
 TEST(BaseRotation, TurnsToCancelThePanWithIntegralAction) {
-  // base_rotation takes PanTiltCommand; build script -> pan_tilt_pd -> base_rotation.
-  steady_script(500, 96, 100);
-  GraphDesc g;
-  g.add_node("src", "test_target_script");
-  g.add_node("head", "pan_tilt_pd").params["pan_limits"] = tether::ConfigValue::parse_yaml("[0.3, 0.3]");
-  auto& rot = g.add_node("rot", "base_rotation");
-  rot.params["kp"] = tether::ConfigValue(1.0);
-  rot.params["ki"] = tether::ConfigValue(0.5);
-  rot.params["max_angular"] = tether::ConfigValue(0.6);
-  rot.params["max_angular_accel"] = tether::ConfigValue(100.0);
-  g.add_node("out", "test_record_velocity");
-  g.add_edge("src.target", "head.target");
-  g.add_edge("head.command", "rot.pan");
-  g.add_edge("rot.command", "out.in");
-  records<VelocityCommand>().clear();
-  const RunResult r = tether_test::run_deterministic(g);
+  // The head held at +0.3 rad (left), 40 ms apart: turn left, Kp*0.3 + Ki*0.3*t, until the
+  // 0.6 rad/s limit.
+  std::vector<Stamped<PanTiltCommand>> head;
+  for (int i = 0; i < 100; ++i) {
+    PanTiltCommand c;
+    c.pan = 0.3;
+    c.rates = true;
+    head.push_back({i * 40 * kMs, c});
+  }
+  auto r = run_node<VelocityCommand>("base_rotation", "pan", head,
+                                     {{"kp", "1.0"}, {"ki", "0.5"}, {"max_angular", "0.6"},
+                                      {"max_angular_accel", "100.0"}});
   ASSERT_TRUE(r.ok) << r.error;
-  const auto v = velocity();
-  // Pan pinned at +0.3 rad (left): turn left, Kp*0.3 + Ki*0.3*t, until the 0.6 rad/s limit.
-  EXPECT_NEAR(v[0].angular, 0.3 + 0.5 * 0.3 * (1.0 / 30), 1e-9);
+  const auto& v = r.sent;
+  ASSERT_EQ(v.size(), 100u);
+  EXPECT_NEAR(v[0].angular, 0.3 + 0.5 * 0.3 * (1.0 / 30), 1e-9);  // first: default period
+  EXPECT_NEAR(v[1].angular, v[0].angular + 0.5 * 0.3 * 0.04, 1e-9);  // then the stamps'
   EXPECT_GT(v[10].angular, v[1].angular);
   EXPECT_DOUBLE_EQ(v.back().angular, 0.6);
   EXPECT_DOUBLE_EQ(v.back().linear, 0);
 }
 
+TEST(BaseRotation, FollowsPanTiltPdPinnedAtItsLimit) {
+  // targets -> pan_tilt_pd (pan pinned at +0.3 rad) -> base_rotation, in one graph.
+  auto h = Harness::graph(R"(
+nodes:
+  head: {plugin: pan_tilt_pd, params: {pan_limits: [0.3, 0.3]}}
+  rot: {plugin: base_rotation, params: {kp: 1.0, ki: 0.5, max_angular: 0.6, max_angular_accel: 100.0}}
+edges:
+  - head.command -> rot.pan
+)");
+  ASSERT_TRUE(tether_test::play(h, "head.target", steady_script(500, 96, 100))) << h.error();
+  ASSERT_TRUE(h.finish().ok) << h.error();
+  for (const auto& c : h.outputs<PanTiltCommand>("head.command")) EXPECT_DOUBLE_EQ(c->pan, 0.3);
+  const auto v = h.outputs<VelocityCommand>("rot.command");
+  ASSERT_EQ(v.size(), 100u);
+  EXPECT_NEAR(v[0]->angular, 0.3 + 0.5 * 0.3 * (1.0 / 30), 1e-9);
+  EXPECT_GT(v[10]->angular, v[1]->angular);
+  EXPECT_DOUBLE_EQ(v.back()->angular, 0.6);
+  EXPECT_DOUBLE_EQ(v.back()->linear, 0);
+}
+
+TEST(VelocityMux, SendsTheLatestOfEachOnEveryArrival) {
+  auto h = Harness::node("velocity_mux", {{"timeout", 0.5}});
+  VelocityCommand lin, ang;
+  lin.linear = 0.2;
+  lin.angular = 9;  // not the linear input's part: ignored
+  ang.angular = -0.4;
+  ang.linear = 9;
+  h.feed("linear", lin, 0);
+  ASSERT_TRUE(h.run()) << h.error();
+  h.feed("angular", ang, 40 * kMs);
+  ASSERT_TRUE(h.run()) << h.error();
+  lin.linear = 0.1;
+  h.feed("linear", lin, 80 * kMs);
+  ASSERT_TRUE(h.run()) << h.error();
+  // 1 s without a linear command: it counts as 0, the angular one (0.45 s old) still holds.
+  h.feed("angular", ang, 530 * kMs);
+  h.feed("angular", ang, 1080 * kMs);
+  ASSERT_TRUE(h.finish().ok) << h.error();
+  const auto out = h.outputs<VelocityCommand>("command");
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_DOUBLE_EQ(out[0]->linear, 0.2);
+  EXPECT_DOUBLE_EQ(out[0]->angular, 0);  // no angular command yet
+  EXPECT_DOUBLE_EQ(out[1]->linear, 0.2);
+  EXPECT_DOUBLE_EQ(out[1]->angular, -0.4);
+  EXPECT_DOUBLE_EQ(out[2]->linear, 0.1);
+  EXPECT_DOUBLE_EQ(out[2]->angular, -0.4);
+  EXPECT_EQ(out[2].stamp_ns, 80 * kMs);
+  EXPECT_DOUBLE_EQ(out[3]->linear, 0.1);  // 0.45 s old: fresh
+  EXPECT_DOUBLE_EQ(out[4]->linear, 0);    // 1 s old: timed out
+  EXPECT_DOUBLE_EQ(out[4]->angular, -0.4);
+}
+
 TEST(VelocityMux, CombinesLatestLinearAndAngular) {
-  steady_script(500, 96, 20, 100);
-  GraphDesc g;
-  g.add_node("src", "test_target_script");
-  g.add_node("head", "pan_tilt_pd");
-  g.add_node("rot", "base_rotation");
-  g.add_node("speed", "face_area_speed").params["ref_area"] = tether::ConfigValue(400.0);
-  g.add_node("mux", "velocity_mux");
-  g.add_node("out", "test_record_velocity");
-  g.add_edge("src.target", "head.target");
-  g.add_edge("head.command", "rot.pan");
-  g.add_edge("src.target", "speed.target");
-  g.add_edge("speed.command", "mux.linear");
-  g.add_edge("rot.command", "mux.angular");
-  g.add_edge("mux.command", "out.in");
-  records<VelocityCommand>().clear();
-  const RunResult r = tether_test::run_deterministic(g);
-  ASSERT_TRUE(r.ok) << r.error;
-  const auto v = velocity();
+  // targets -> pan_tilt_pd -> base_rotation (angular) and face_area_speed (linear) -> mux.
+  auto h = Harness::graph(R"(
+nodes:
+  head: {plugin: pan_tilt_pd}
+  rot: {plugin: base_rotation}
+  speed: {plugin: face_area_speed, params: {ref_area: 400.0}}
+  mux: {plugin: velocity_mux}
+edges:
+  - head.command -> rot.pan
+  - speed.command -> mux.linear
+  - rot.command -> mux.angular
+)");
+  for (const auto& m : steady_script(500, 96, 20, 100)) {  // one target to both, as a fan-out
+    h.feed("head.target", m.value, m.stamp_ns);
+    h.feed("speed.target", m.value, m.stamp_ns);
+    ASSERT_TRUE(h.run()) << h.error();
+  }
+  ASSERT_TRUE(h.finish().ok) << h.error();
+  const auto v = h.outputs<VelocityCommand>("mux.command");
   ASSERT_EQ(v.size(), 40u);  // one per arrival on either input
-  EXPECT_GT(v.back().linear, 0);   // far face: forward
-  EXPECT_LT(v.back().angular, 0);  // face right: pan right, base turns right
+  EXPECT_GT(v.back()->linear, 0);   // far face: forward
+  EXPECT_LT(v.back()->angular, 0);  // face right: pan right, base turns right
 }
 
 TEST(CommandLog, WritesCsvAndRejectsUnwritablePaths) {
-  auto run_log = [](const std::string& path) {
-    GraphDesc g;
-    g.add_node("src", "test_target_script");
-    g.add_node("ctl", "pan_tilt_pd");
-    g.add_node("log", "command_log").params["path"] = tether::ConfigValue(path);
-    g.add_edge("src.target", "ctl.target");
-    g.add_edge("ctl.command", "log.command");
-    return tether_test::run_deterministic(g);
+  std::vector<Stamped<PanTiltCommand>> commands;
+  for (int i = 0; i < 4; ++i) {
+    PanTiltCommand c;
+    c.pan_rate = -0.1 * i;
+    c.rates = true;
+    commands.push_back({i * 40 * kMs, c});
+  }
+  auto run_log = [&](const std::string& path) {
+    std::string error;
+    try {
+      auto h = Harness::node("command_log", {{"path", path}});
+      tether_test::play(h, "command", commands);
+      error = h.finish().error;
+    } catch (const std::invalid_argument& e) {
+      error = e.what();
+    }
+    return error;
   };
   const auto p = std::filesystem::path(tether_test::scratch_path("command_log.csv"));
-  steady_script(400, 96, 4);
-  auto r = run_log(p.string());
-  ASSERT_TRUE(r.ok) << r.error;
+  std::string error = run_log(p.string());
+  ASSERT_EQ(error, "");
+  std::ifstream in(p);
+  std::string line;
+  int rows = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("stamp_ns,type,", 0), 0u);
+  while (std::getline(in, line)) {
+    EXPECT_NE(line.find(",pan_tilt,"), std::string::npos);
+    EXPECT_EQ(line.rfind(std::to_string(rows * 40 * kMs) + ",", 0), 0u) << line;  // the stamp
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+
+  error = run_log("/proc/no/such/dir/log.csv");
+  EXPECT_NE(error, "");
+  EXPECT_NE(error.find("/proc/no/such/dir/log.csv"), std::string::npos) << error;
+}
+
+TEST(CommandLog, LogsPanTiltPdCommandsInAGraph) {
+  // targets -> pan_tilt_pd -> command_log: what the controller sends is what is logged.
+  const auto p = std::filesystem::path(tether_test::scratch_path("command_log_graph.csv"));
+  auto h = Harness::graph(R"(
+nodes:
+  ctl: {plugin: pan_tilt_pd}
+  log: {plugin: command_log, params: {path: ")" + p.string() + R"("}}
+edges:
+  - ctl.command -> log.command
+)");
+  ASSERT_TRUE(tether_test::play(h, "ctl.target", steady_script(400, 96, 4))) << h.error();
+  ASSERT_TRUE(h.finish().ok) << h.error();
   std::ifstream in(p);
   std::string line;
   int rows = 0;
@@ -262,8 +363,5 @@ TEST(CommandLog, WritesCsvAndRejectsUnwritablePaths) {
     ++rows;
   }
   EXPECT_EQ(rows, 4);
-
-  r = run_log("/proc/no/such/dir/log.csv");
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("/proc/no/such/dir/log.csv"), std::string::npos) << r.error;
+  EXPECT_EQ(h.outputs<PanTiltCommand>("ctl.command").size(), 4u);
 }
