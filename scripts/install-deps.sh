@@ -6,7 +6,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libceres-dev libyaml-cpp-dev
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libzstd-dev util-linux
+  libzstd-dev liblz4-dev util-linux
   gstreamer1.0-tools gstreamer1.0-plugins-base python3-statsmodels
 )
 missing=()

@@ -7,7 +7,7 @@ find_package(Ceres REQUIRED)
 # Position tracks from CSV, ETH/UCY text and MCAP logs.
 add_library(tether_fit_data STATIC
   lib/csv_table.cpp lib/track_data.cpp lib/track_csv.cpp lib/eth_trajectories.cpp
-  lib/track_log.cpp lib/track_input.cpp)
+  lib/track_log.cpp lib/track_input.cpp lib/log_integrity.cpp)
 target_include_directories(tether_fit_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(tether_fit_data PUBLIC Eigen3::Eigen tether_mcap)
 
@@ -16,7 +16,7 @@ add_library(tether_fit_kalman STATIC
   lib/kalman_fit.cpp lib/kalman_evaluation.cpp lib/chi_square.cpp lib/cv_simulator.cpp
   lib/plugin_defaults.cpp)
 target_link_libraries(tether_fit_kalman PUBLIC tether_fit_data tether_kalman_model tether::tether
-  Ceres::ceres)
+  Ceres::ceres PRIVATE fmt::fmt)
 
 # Plant identification and gain tuning for the controllers of plugins/control.
 add_library(tether_fit_gains STATIC

@@ -24,6 +24,15 @@ if(ZSTD_INCLUDE_DIR AND ZSTD_LIBRARY)
   target_include_directories(tether_mcap PRIVATE ${ZSTD_INCLUDE_DIR})
   target_link_libraries(tether_mcap PRIVATE ${ZSTD_LIBRARY})
 endif()
+# lz4-compressed chunks (LZ4 frames, as @mcap/core and the mcap CLI write) when liblz4 is there
+# (liblz4-dev).
+find_path(LZ4_INCLUDE_DIR lz4frame.h)
+find_library(LZ4_LIBRARY lz4)
+if(LZ4_INCLUDE_DIR AND LZ4_LIBRARY)
+  target_compile_definitions(tether_mcap PRIVATE TETHER_RECORD_HAVE_LZ4)
+  target_include_directories(tether_mcap PRIVATE ${LZ4_INCLUDE_DIR})
+  target_link_libraries(tether_mcap PRIVATE ${LZ4_LIBRARY})
+endif()
 
 tether_add_plugin(tether_record SOURCES nodes/mcap_recorder.cpp nodes/mcap_player.cpp
   LIBRARIES tether_mcap spdlog::spdlog fmt::fmt)

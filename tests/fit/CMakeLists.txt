@@ -14,3 +14,7 @@ tether_add_test(fit_track_log_test SOURCES track_log_test.cpp LIBRARIES tether_f
 tether_add_test(fit_gains_log_test SOURCES gains_log_test.cpp LIBRARIES tether_fit_gains
   tether_mcap tether_control_laws nlohmann_json::nlohmann_json)
 add_dependencies(fit_gains_log_test tether_cli tether_control)
+# Degenerate fits, damaged and cut logs, BOM, overflow and partial magic, through build/bin/tether.
+tether_add_test(fit_reliability_test SOURCES fit_reliability_test.cpp LIBRARIES tether_fit_kalman
+  tether_mcap nlohmann_json::nlohmann_json)
+add_dependencies(fit_reliability_test tether_cli tether_kalman_cv tether_control)

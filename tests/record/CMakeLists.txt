@@ -33,3 +33,18 @@ add_dependencies(record_graphs_test tether_record video_source colour_person_det
 # `tether log info` through the real CLI binary.
 tether_add_test(record_log_info_test SOURCES log_info_test.cpp LIBRARIES tether_mcap)
 add_dependencies(record_log_info_test tether_cli)
+
+# Lying length fields in hand-crafted logs (McapLimits), each read under a small memory limit;
+# lz4/zstd chunks are built when the libraries are there. Also `tether log info` on them.
+tether_add_test(record_mcap_limits_test SOURCES mcap_limits_test.cpp LIBRARIES tether_mcap)
+add_dependencies(record_mcap_limits_test tether_cli)
+foreach(codec ZSTD LZ4)
+  if(${codec}_INCLUDE_DIR AND ${codec}_LIBRARY)  # found by plugins/record
+    target_compile_definitions(record_mcap_limits_test PRIVATE TETHER_RECORD_HAVE_${codec})
+    target_include_directories(record_mcap_limits_test PRIVATE ${${codec}_INCLUDE_DIR})
+    target_link_libraries(record_mcap_limits_test PRIVATE ${${codec}_LIBRARY})
+  endif()
+endforeach()
+# @mcap/core writes none/lz4/zstd chunks with npm codecs (<build>/record-npm-compression).
+tether_add_test(record_mcap_core_compression_test SOURCES mcap_core_compression_test.cpp
+  LIBRARIES tether_mcap)

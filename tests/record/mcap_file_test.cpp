@@ -278,9 +278,10 @@ TEST(McapReader, ReadsChunkedLogsOfOtherWriters) {
     ASSERT_EQ(msgs.size(), 7u);
     for (int i = 0; i < 7; ++i) EXPECT_EQ(msgs[i].json["i"], i) << c;
   }
-  const std::string path = temp_path("lz4.mcap");
-  spit(path, chunked_log("lz4", 3));
+  // lz4 is read too (record_mcap_core_compression_test); a compression no one reads is named.
+  const std::string path = temp_path("bz2.mcap");
+  spit(path, chunked_log("bz2", 3));
   McapReader r(path);
   EXPECT_FALSE(r.status().complete);
-  EXPECT_NE(r.status().problem.find("'lz4' is not supported"), std::string::npos) << r.status().problem;
+  EXPECT_NE(r.status().problem.find("'bz2' is not supported"), std::string::npos) << r.status().problem;
 }

@@ -77,9 +77,11 @@ void run(const GainsArgs& a) {
                                                     .string();
   nlohmann::ordered_json channels = nlohmann::ordered_json::array();
   std::string text;
-  std::vector<std::string> notes;  // truncated logs, skipped axes
+  std::vector<std::string> notes;  // truncated or damaged logs, skipped axes
+  std::vector<std::string> all_notes;
   auto print_notes = [&] {
     for (const std::string& n : notes) std::cerr << "note: " << n << "\n";
+    all_notes.insert(all_notes.end(), notes.begin(), notes.end());
     notes.clear();
   };
   try {
@@ -168,6 +170,7 @@ void run(const GainsArgs& a) {
   summary["channels"] = channels;
   summary["out"] = a.out;
   summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!all_notes.empty()) summary["notes"] = all_notes;
   std::cout << text << summary.dump() << std::endl;
 }
 

@@ -64,7 +64,8 @@ void run(const KalmanArgs& a) {
     in.log.topic = a.topic;
     const auto r0 = std::chrono::steady_clock::now();
     std::cerr << elapsed() << "reading " << a.data.size() << " file(s)\n";
-    data = normalise_tracks(read_tracks(a.data, in), max_gap);
+    data = normalise_tracks(read_tracks(a.data, in, &r.notes), max_gap);
+    for (const std::string& n : r.notes) std::cerr << "note: " << n << "\n";
     const double t_read = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     r.files = static_cast<int>(a.data.size());
     r.tracks = static_cast<int>(data.tracks.size());

@@ -95,7 +95,8 @@ CsvTable CsvTable::read(const std::string& path) {
   t.lines_.reserve(std::count(text.begin(), text.end(), '\n') + 1);
   int n = 0;
   bool have_header = false;
-  size_t pos = 0;
+  // A UTF-8 byte order mark (spreadsheet exports) is not part of the first column's name.
+  size_t pos = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
   std::vector<Span> row;
   while (pos < text.size()) {
     size_t end = text.find('\n', pos);
@@ -153,6 +154,11 @@ double CsvTable::number(size_t row, int col) const {
     throw InputError(path_, lines_[row],
                      "column '" + header_[col] + "': '" + cell(row, col) +
                          "' is not a finite number");
+  if (std::abs(v) > kMaxFitMagnitude)
+    throw InputError(path_, lines_[row],
+                     "column '" + header_[col] + "': '" + cell(row, col) +
+                         "' is too large: the fits take values up to 1e50 in magnitude (their "
+                         "products overflow beyond); rescale the column");
   return v;
 }
 

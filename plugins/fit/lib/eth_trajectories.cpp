@@ -34,6 +34,7 @@ TrackSet read_eth(const std::string& path, const EthOptions& options) {
   int n = 0, rows = 0;
   while (std::getline(in, line)) {
     ++n;
+    if (n == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // UTF-8 BOM
     std::istringstream fields(line);
     std::vector<std::string> f;
     for (std::string s; fields >> s;) f.push_back(s);
@@ -43,10 +44,16 @@ TrackSet read_eth(const std::string& path, const EthOptions& options) {
                                     std::to_string(f.size()));
     static const char* names[] = {"frame", "id", "x", "y"};
     double v[4];
-    for (int i = 0; i < 4; ++i)
+    for (int i = 0; i < 4; ++i) {
       if (!parse_number(f[i], &v[i]))
         throw InputError(path, n, std::string("column ") + std::to_string(i + 1) + " (" +
                                       names[i] + "): '" + f[i] + "' is not a finite number");
+      if (std::abs(v[i]) > kMaxFitMagnitude)
+        throw InputError(path, n, std::string("column ") + std::to_string(i + 1) + " (" +
+                                      names[i] + "): '" + f[i] +
+                                      "' is too large: the fit takes values up to 1e50 in "
+                                      "magnitude (its products overflow beyond)");
+    }
     auto [it, inserted] = by_id.try_emplace(v[1]);
     if (inserted) order.push_back(v[1]);
     it->second.push_back({v[0], v[2], v[3], n});

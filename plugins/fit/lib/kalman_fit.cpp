@@ -3,10 +3,13 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <memory>
 
 #include "cv_likelihood.hpp"
+#include "solver_logging.hpp"
 
 namespace tether::fit {
 namespace {
@@ -104,6 +107,8 @@ class Progress : public ceres::IterationCallback {
 template <int N>
 struct Minimum {
   Eigen::Matrix<double, N, N> cov;  ///< inverse observed information
+  Eigen::Matrix<double, N, 1> smallest_direction;  ///< eigenvector of the smallest eigenvalue
+  double smallest_eigenvalue = NAN;
   bool information_ok = false, converged = false;
   int iterations = 0;
   double nll = 0;  ///< per scored detection, at the optimum
@@ -156,7 +161,12 @@ Minimum<N> minimise(const F& f, int terms, double* theta, const KalmanFitOptions
     }
     H = (0.5 * (H + H.transpose())).eval();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(H);
-    m.information_ok = eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() > 0;
+    m.information_ok = eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() > 0 &&
+                       H.allFinite();
+    if (eig.info() == Eigen::Success) {
+      m.smallest_eigenvalue = eig.eigenvalues()(0);
+      m.smallest_direction = eig.eigenvectors().col(0);
+    }
     if (!m.information_ok) break;
     m.cov = H.inverse();
     const Eigen::Matrix<double, N, 1> step = m.cov * g;
@@ -174,6 +184,15 @@ Minimum<N> minimise(const F& f, int terms, double* theta, const KalmanFitOptions
   }
   problem.Evaluate(theta, &m.nll, nullptr);
   return m;
+}
+
+// The parameter that weighs most in the direction of the smallest eigenvalue.
+template <int N>
+std::string flat_parameter(const Minimum<N>& m, const char* const (&names)[N]) {
+  if (std::isnan(m.smallest_eigenvalue)) return names[0];
+  int k = 0;
+  m.smallest_direction.cwiseAbs().maxCoeff(&k);
+  return names[k];
 }
 
 KalmanFitResult solve_diagonal(const TrackSet& data, const KalmanFitOptions& o, int terms) {
@@ -206,7 +225,12 @@ KalmanFitResult solve_diagonal(const TrackSet& data, const KalmanFitOptions& o, 
   r.model.q << std::exp(theta[0][0]), std::exp(theta[1][0]);
   r.model.R = Eigen::Vector2d(std::exp(theta[0][1]), std::exp(theta[1][1])).asDiagonal();
   r.negative_log_likelihood = (m[0].nll + m[1].nll) * terms;
-  if (m[0].information_ok && m[1].information_ok) {
+  r.information_ok = m[0].information_ok && m[1].information_ok;
+  static const char* const x_names[2] = {"qx", "rx"};
+  static const char* const y_names[2] = {"qy", "ry"};
+  if (!m[0].information_ok) r.flat = flat_parameter<2>(m[0], x_names);
+  else if (!m[1].information_ok) r.flat = flat_parameter<2>(m[1], y_names);
+  if (r.information_ok) {
     // d value / d log value = value: the delta method on each axis's 2x2 block.
     for (int a = 0; a < 2; ++a) {
       r.q_stderr(a) = std::exp(theta[a][0]) * std::sqrt(m[a].cov(0, 0));
@@ -234,6 +258,9 @@ KalmanFitResult solve_full(const TrackSet& data, const KalmanFitOptions& o, int 
   r.solver_report = m.report;
   r.model = model_from(theta, true);
   r.negative_log_likelihood = m.nll * terms;
+  r.information_ok = m.information_ok;
+  static const char* const names[5] = {"qx", "qy", "rx", "ry", "the x-y correlation of R"};
+  if (!m.information_ok) r.flat = flat_parameter<5>(m, names);
   if (m.information_ok) {
     // Reported values g = [qx, qy, Rxx, Ryy, Rxy] and their Jacobian in theta.
     Eigen::Matrix<double, 5, 5> J = Eigen::Matrix<double, 5, 5>::Zero();
@@ -249,6 +276,131 @@ KalmanFitResult solve_full(const TrackSet& data, const KalmanFitOptions& o, int 
     r.rxy_stderr = std::sqrt(G(4, 4));
   }
   return r;
+}
+
+// "FILE" or "FILE and N other files": where the data came from, for errors about all of it.
+std::string data_files(const TrackSet& data) {
+  std::vector<std::string> files;
+  for (const Track& t : data.tracks)
+    if (std::find(files.begin(), files.end(), t.file) == files.end()) files.push_back(t.file);
+  if (files.empty()) return "(no input)";
+  if (files.size() == 1) return files[0];
+  return files[0] + " and " + std::to_string(files.size() - 1) + " other file(s)";
+}
+
+const char* axis_name(int a) { return a == 0 ? "x" : "y"; }
+
+// What the positions of one axis do within the tracks, before fitting: a likelihood without
+// noise to find runs off to variance 0 (r = 1e-320 and the like).
+struct AxisMotion {
+  double scale = 0;       // largest |position|
+  double max_step = 0;    // largest change between consecutive detections of a track
+  double max_curve = 0;   // largest second difference (position units) of a track
+  double median_dt = 0;   // median step between detections
+};
+
+AxisMotion axis_motion(const TrackSet& data, int a) {
+  AxisMotion m;
+  std::vector<double> dts;
+  for (const Track& track : data.tracks) {
+    const Detection* z[3] = {nullptr, nullptr, nullptr};
+    for (const Detection& d : track.steps) {
+      if (!d.present) continue;
+      m.scale = std::max(m.scale, std::abs(d.z(a)));
+      z[0] = z[1];
+      z[1] = z[2];
+      z[2] = &d;
+      if (z[1]) {
+        m.max_step = std::max(m.max_step, std::abs(z[2]->z(a) - z[1]->z(a)));
+        dts.push_back(z[2]->t - z[1]->t);
+      }
+      if (z[0]) {
+        // The third point against the line through the first two.
+        const double h1 = z[1]->t - z[0]->t, h2 = z[2]->t - z[1]->t;
+        const double line = z[1]->z(a) + (z[1]->z(a) - z[0]->z(a)) * (h2 / h1);
+        m.max_curve = std::max(m.max_curve, std::abs(z[2]->z(a) - line));
+      }
+    }
+  }
+  if (!dts.empty()) {
+    std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+    m.median_dt = dts[dts.size() / 2];
+  }
+  return m;
+}
+
+void refuse(const TrackSet& data, const std::string& why) {
+  throw InputError(data_files(data), 0,
+                   "degenerate fit, no model written: " + why);
+}
+
+// Refuses data without noise to fit, before any solver runs.
+void check_data(const TrackSet& data) {
+  AxisMotion m[2] = {axis_motion(data, 0), axis_motion(data, 1)};
+  bool still[2], straight[2];
+  for (int a = 0; a < 2; ++a) {
+    const double tol = 1e-12 * m[a].scale;
+    still[a] = m[a].max_step <= tol;
+    straight[a] = !still[a] && m[a].max_curve <= tol;
+  }
+  if (still[0] && still[1])
+    refuse(data, "the positions never change: every track stays where it starts, in x and y, "
+                 "so there is no measurement noise to fit (r would go to 0); fit tracks of "
+                 "moving objects");
+  for (int a = 0; a < 2; ++a) {
+    const std::string ax = axis_name(a);
+    if (still[a])
+      refuse(data, "the " + ax + " positions never change within any track, so " + ax +
+                       "'s noise cannot be fitted (r" + ax + " would go to 0)");
+    if (straight[a])
+      refuse(data, "the " + ax + " positions of every track lie exactly on a straight line at "
+                   "constant speed (no second difference above " +
+                       fmt::format("{:.3g}", m[a].max_curve) + "), so there is no noise to fit "
+                       "(r" + ax + " and q" + ax + " would go to 0); noiseless simulated data?");
+  }
+}
+
+// Refuses an optimum at the edge of the parameter space or not identified.
+void check_result(const TrackSet& data, const KalmanFitResult& r, bool full_R) {
+  const filters::KalmanCvModel& m = r.model;
+  for (int a = 0; a < 2; ++a) {
+    const std::string ax = axis_name(a);
+    if (!std::isfinite(m.q(a)) || !std::isfinite(m.R(a, a)))
+      refuse(data, fmt::format("the fit gives a non-finite value (q{} = {}, r{} = {})", ax,
+                               m.q(a), ax, m.R(a, a)));
+  }
+  if (full_R && !std::isfinite(m.R(0, 1)))
+    refuse(data, fmt::format("the fit gives a non-finite rxy ({})", m.R(0, 1)));
+  for (int a = 0; a < 2; ++a) {
+    const std::string ax = axis_name(a);
+    const AxisMotion mo = axis_motion(data, a);
+    const double floor = kVarianceFloor * mo.scale * mo.scale;
+    if (!(m.R(a, a) > floor))
+      refuse(data, fmt::format(
+                       "r{} goes to {:.3g}, below the floor {:.3g} (1e-12 of the largest |{}| "
+                       "{:.6g}, squared): the {} positions show no measurement noise the "
+                       "model can fit",
+                       ax, m.R(a, a), floor, ax, mo.scale, ax));
+    const double t3 = mo.median_dt * mo.median_dt * mo.median_dt;
+    if (!(m.q(a) * t3 > floor))
+      refuse(data, fmt::format(
+                       "q{} goes to {:.3g}, so that q{} T^3 at the median step T = {:.3g} s is "
+                       "below the floor {:.3g}: the {} motion shows no random acceleration "
+                       "(constant velocity within the noise); the filter would trust its "
+                       "velocity for ever",
+                       ax, m.q(a), ax, mo.median_dt, floor, ax));
+  }
+  if (full_R) {
+    const double rho = m.R(0, 1) / std::sqrt(m.R(0, 0) * m.R(1, 1));
+    if (!(std::abs(rho) < kMaxCorrelation))
+      refuse(data, fmt::format("the x-y correlation of R goes to {:.7g} (beyond +-{}): R is "
+                               "singular, x and y carry one noise; fit without --full-r",
+                               rho, kMaxCorrelation));
+  }
+  if (!r.information_ok)
+    refuse(data, "the information matrix at the optimum is not positive definite (the "
+                 "likelihood is flat along " + r.flat + "), so the data do not determine the "
+                 "noise: the standard errors would be NaN; add tracks or longer tracks");
 }
 
 }  // namespace
@@ -336,7 +488,12 @@ KalmanFitResult fit_kalman(const TrackSet& data, const KalmanFitOptions& options
                          " track(s); a track needs at least 3 detections (2 start the "
                          "filter, the rest are scored)");
   }
-  return options.full_R ? solve_full(data, options, terms) : solve_diagonal(data, options, terms);
+  check_data(data);
+  quiet_solver_logging();
+  KalmanFitResult r =
+      options.full_R ? solve_full(data, options, terms) : solve_diagonal(data, options, terms);
+  check_result(data, r, options.full_R);
+  return r;
 }
 
 }  // namespace tether::fit

@@ -29,6 +29,7 @@ std::string format_report(const KalmanReport& r, const std::string& u) {
   std::string s;
   s += fmt::format("data: {} detections in {} track(s) from {} file(s)\n", r.after.samples,
                    r.tracks, r.files);
+  for (const std::string& n : r.notes) s += "note: " + n + "\n";
   if (r.fit) {
     const KalmanFitResult& f = *r.fit;
     s += fmt::format("fit: maximum likelihood, {} innovations, {} iterations, {} ({})\n",
@@ -71,6 +72,7 @@ nlohmann::ordered_json summary_json(const KalmanReport& r) {
   j["rmse_after"] = r.after.rmse;
   j["samples"] = r.after.samples;
   j["seconds"] = r.seconds;
+  if (!r.notes.empty()) j["notes"] = r.notes;
   return j;
 }
 

@@ -18,6 +18,9 @@ struct KalmanReport {
   KalmanEvaluation before, after;
   int files = 0, tracks = 0;
   double seconds = 0;
+  /// What was not read of the input (truncated or damaged logs): in the report, and as
+  /// "notes" at the end of the JSON when there are any.
+  std::vector<std::string> notes;
 };
 
 /// Human-readable report (several lines, units named).

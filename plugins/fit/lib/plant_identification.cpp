@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
+#include "solver_logging.hpp"
 #include "track_data.hpp"
 
 namespace tether::fit {
@@ -49,9 +52,25 @@ PlantFit identify_plant(const ResponseLog& log, PlantKind kind, double max_delay
     if (!std::isnan(v)) var += (v - mean) * (v - mean);
   var /= std::max(1, measured);
 
+  const std::string channel = std::string("channel '") + channel_name(log.channel) + "'" +
+                              (log.source.empty() ? "" : " (" + log.source + ")");
+  auto refuse = [&](const std::string& why) {
+    throw InputError(log.file, 0,
+                     channel + ": degenerate identification, no gains written: " + why);
+  };
+  if (!(var > 0)) {
+    char v[32];
+    std::snprintf(v, sizeof v, "%.9g", mean);
+    refuse(std::string("the response never changes (it is ") + v +
+           " throughout) while the command does, so it says nothing about the plant; is it the "
+           "measured response of this actuator?");
+  }
+  quiet_solver_logging();
+
   PlantFit best;
   double best_cost = INFINITY;
   const double max_delay = std::min(max_delay_s, 0.5 * span);
+  const double tau_min = 1e-3, tau_max = std::max(1.0, 2 * span);
   for (double delay0 : {0.02, 0.08, 0.2, 0.4}) {
     if (delay0 > max_delay) continue;
     for (double tau0 : {0.05, 0.2, 0.8}) {
@@ -62,8 +81,8 @@ PlantFit identify_plant(const ResponseLog& log, PlantKind kind, double max_delay
       auto* cost = new ceres::AutoDiffCostFunction<ResponseResiduals, ceres::DYNAMIC, 3, 2>(
           new ResponseResiduals{&log, kind}, n);
       problem.AddResidualBlock(cost, nullptr, p, s);
-      problem.SetParameterLowerBound(p, 1, std::log(1e-3));
-      problem.SetParameterUpperBound(p, 1, std::log(std::max(1.0, 2 * span)));
+      problem.SetParameterLowerBound(p, 1, std::log(tau_min));
+      problem.SetParameterUpperBound(p, 1, std::log(tau_max));
       problem.SetParameterLowerBound(p, 2, 0.0);
       problem.SetParameterUpperBound(p, 2, max_delay);
       if (kind == PlantKind::FirstOrderDeadTime) problem.SetManifold(s, new ceres::SubsetManifold(2, {1}));
@@ -100,6 +119,49 @@ PlantFit identify_plant(const ResponseLog& log, PlantKind kind, double max_delay
   best.model = plant_response(best.plant, best.y0, best.w0, log.t, log.u);
   best.rms_residual = std::sqrt(2 * best_cost / std::max(1, measured));
   best.r_squared = var > 0 ? 1 - 2 * best_cost / std::max(1, measured) / var : 0;
+
+  // An optimum on a bound, without a covariance, or with K indistinguishable from 0 is set by
+  // the search, not by the log: refused, so no gains are tuned on it.
+  const Plant& pl = best.plant;
+  char text[256];
+  if (!std::isfinite(pl.K) || !std::isfinite(pl.tau) || !std::isfinite(pl.delay)) {
+    std::snprintf(text, sizeof text, "a non-finite estimate (K = %g, tau = %g, delay = %g)", pl.K,
+                  pl.tau, pl.delay);
+    refuse(text);
+  }
+  if (std::isnan(best.K_stderr) || std::isnan(best.tau_stderr) || std::isnan(best.delay_stderr))
+    refuse("the log does not determine K, tau and delay apart (their covariance is singular: "
+           "the response does not follow the command's changes); log a run with steps or "
+           "turns, and check that the response is this actuator's");
+  if (!(std::abs(pl.K) > 3 * best.K_stderr)) {
+    std::snprintf(text, sizeof text,
+                  "the response does not follow the command: K = %.3g +- %.2g is not "
+                  "distinguishable from 0 (R2 %.3f)",
+                  pl.K, best.K_stderr, best.r_squared);
+    refuse(text);
+  }
+  if (pl.tau <= tau_min * 1.0001) {
+    std::snprintf(text, sizeof text,
+                  "tau is at its lower bound %g s: the response follows the command faster "
+                  "than the log resolves, so tau is set by the bound, not the data",
+                  tau_min);
+    refuse(text);
+  }
+  if (pl.tau >= tau_max * 0.9999) {
+    std::snprintf(text, sizeof text,
+                  "tau is at its upper bound %g s (twice the log's %.3g s): the response is "
+                  "too slow for this log to show its time constant; log a longer run",
+                  tau_max, span);
+    refuse(text);
+  }
+  if (max_delay > 0 && pl.delay >= max_delay * 0.9999) {
+    std::snprintf(text, sizeof text,
+                  "the delay is at its upper bound %g s (%s): the response lags the command by "
+                  "more, or does not follow it like this model; raise --max-delay or check the "
+                  "topics",
+                  max_delay, max_delay < max_delay_s ? "half the log's span" : "--max-delay");
+    refuse(text);
+  }
   return best;
 }
 

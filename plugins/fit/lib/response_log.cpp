@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "csv_table.hpp"
+#include "log_integrity.hpp"
 #include "mcap_reader.hpp"
 #include "track_data.hpp"
 
@@ -104,6 +105,7 @@ std::vector<ResponseLog> read_response_logs(const std::vector<std::string>& path
       for (ResponseLog& log : read_response_mcap(path, options, notes))
         out.push_back(std::move(log));
     } else {
+      refuse_partial_magic(path);
       read_response_csv(path, options.channel, &out);
     }
   }

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "log_integrity.hpp"
 #include "mcap_reader.hpp"
 #include "packet_codec.hpp"
 #include "response_log.hpp"
@@ -143,7 +144,7 @@ struct Reading {
     if (c->message_encoding != "json")
       throw InputError(path, 0, what(command, topic) + " is encoded as '" + c->message_encoding +
                                     "'; fit gains reads JSON channels (tether's recorder)");
-    const std::vector<rec::McapMessageRef> refs = reader.messages_of(*c);
+    const std::vector<rec::McapMessageRef> refs = reader.intact_messages_of(*c);
     if (refs.empty())
       throw InputError(path, 0, what(command, topic) + " has no messages" + truncation());
     Stream s;
@@ -178,11 +179,11 @@ struct Reading {
       if (!v)
         throw InputError(path, 0, where() + " has no field '" + field + "' (message 1 has it)");
       // The codec writes non-finite doubles as the strings "NaN", "Infinity", "-Infinity".
-      if (!v->is_number() || !std::isfinite(v->get<double>())) {
+      if (!v->is_number() || !(std::abs(v->get<double>()) <= kMaxFitMagnitude)) {
         std::string shown = v->dump();
         if (shown.size() > 40) shown = shown.substr(0, 40) + "...";
         throw InputError(path, 0, where() + ": field '" + field + "' is " + shown +
-                                      ", not a finite number");
+                                      ", not a finite number up to 1e50 in magnitude");
       }
       s.stamp.push_back(static_cast<int64_t>(refs[i].log_time));
       s.value.push_back(v->get<double>());
@@ -374,10 +375,10 @@ std::vector<ResponseLog> read_response_mcap(const std::string& path,
   try {
     const rec::McapReader reader(path);
     const Reading in{path, reader, !options.command.empty()};
-    // A log cut short by a crash still holds every message before the cut.
-    if (notes && !reader.status().complete)
-      notes->push_back(path + ": " + reader.status().describe(reader.messages().size()) +
-                       "; fitting its readable part");
+    // A log cut short by a crash still holds every message before the cut; a damaged one
+    // only those a CRC vouches for (none: refused).
+    const std::string note = log_integrity_note(path, reader);
+    if (notes && !note.empty()) notes->push_back(note);
     return in.explicit_selection ? read_explicit(in, options) : read_detected(in, options, notes);
   } catch (const rec::McapError& e) {
     throw InputError(path, 0, e.what());

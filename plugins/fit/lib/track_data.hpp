@@ -22,6 +22,11 @@ class InputError : public std::runtime_error {
   int line_;
 };
 
+/// Largest |value| the fits take (positions, times, commands, responses): beyond it the
+/// likelihood's products (variances of squares, determinants) overflow a double. Readers refuse
+/// larger values with FILE:LINE and the column.
+constexpr double kMaxFitMagnitude = 1e50;
+
 /// One time step of a track: a detection at `t` seconds, or a miss (`present` false).
 struct Detection {
   double t = 0;

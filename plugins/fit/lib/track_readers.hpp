@@ -31,8 +31,11 @@ struct LogOptions {
 };
 
 /// The Target messages of one channel of an MCAP log: `present` false is a miss; tracks are
-/// told apart by Target.id.
-TrackSet read_track_log(const std::string& path, const LogOptions& options = {});
+/// told apart by Target.id. A log that is not complete adds a line to `notes` saying what was
+/// read and what was not: a cut end gives its readable part; a damaged log only its messages
+/// a CRC vouches for, and an InputError when none (see log_integrity.hpp).
+TrackSet read_track_log(const std::string& path, const LogOptions& options = {},
+                        std::vector<std::string>* notes = nullptr);
 
 struct InputOptions {
   EthOptions eth;
@@ -40,10 +43,12 @@ struct InputOptions {
 };
 
 enum class TrackFormat { Csv, Eth, Mcap };
-/// Decides by content: MCAP magic, a comma-separated header, else ETH text.
+/// Decides by content: MCAP magic, a comma-separated header, else ETH text. A file that ends
+/// inside the MCAP magic is an InputError (a truncated log, not text).
 TrackFormat sniff_track_format(const std::string& path);
 
-/// Reads any mix of files, each by its sniffed format.
-TrackSet read_tracks(const std::vector<std::string>& paths, const InputOptions& options = {});
+/// Reads any mix of files, each by its sniffed format; `notes` as read_track_log's.
+TrackSet read_tracks(const std::vector<std::string>& paths, const InputOptions& options = {},
+                     std::vector<std::string>* notes = nullptr);
 
 }  // namespace tether::fit
