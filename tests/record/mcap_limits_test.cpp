@@ -444,3 +444,27 @@ TEST(McapLimits, LogInfoOnTheReportedLogIsFastAndNamesFileKindAndOffset) {
     EXPECT_EQ(r.err.find("_M_create"), std::string::npos) << r.err;
   }
 }
+
+TEST(McapLimits, ALengthRunningPastTheFooterOfAClosedLogIsDamageNotACut) {
+  // A flipped high byte of a Message's length looks like a cut end ("file ends inside a
+  // Message record"), but the file still ends with its Footer and closing magic.
+  std::string data = defined_channel();
+  for (int i = 0; i < 5; ++i) data += message_record(3, i);
+  const std::string whole = log_of(data);
+  const uint64_t third = after_header() + defined_channel().size() + 2 * message_record(3, 0).size();
+  std::string flipped = whole;
+  flipped[third + 1 + 5] = '\x40';  // length byte 5: 2^46 more
+  const Scan s = scan_in_child(flipped);
+  ASSERT_FALSE(s.threw) << s.error;
+  EXPECT_TRUE(s.damaged) << s.problem;
+  EXPECT_EQ(s.messages, 2u);
+  EXPECT_EQ(s.intact, 0u);  // no CRC vouches for the two read
+  EXPECT_NE(s.problem.find("file ends inside a Message record at byte " + std::to_string(third)),
+            std::string::npos) << s.problem;
+  EXPECT_NE(s.problem.find("so it was not cut short: that length is damaged"), std::string::npos)
+      << s.problem;
+  // The same bytes cut before the footer are a cut end, as before.
+  const Scan cut = scan_in_child(flipped.substr(0, flipped.size() - 40));
+  EXPECT_FALSE(cut.damaged) << cut.problem;
+  EXPECT_EQ(cut.intact, 2u);
+}

@@ -17,10 +17,11 @@ std::string log_integrity_note(const std::string& path, const record::McapReader
                             " of " + std::to_string(st.file_size);
   if (intact == 0)
     throw InputError(path, 0,
-                     where + ". No CRC vouches for any of its messages (an unchunked log "
-                             "has only the data section's), so the damage may be in any of "
-                             "them and a fit could be silently wrong: not fitting it. "
-                             "`tether log info` shows the log; refit from an undamaged copy");
+                     where + ". No CRC that matched vouches for any of its messages (an "
+                             "unchunked log has only the data section's; a chunked one its "
+                             "chunks' before the damage), so the damage may be in any of them "
+                             "and a fit could be silently wrong: not fitting it. `tether log "
+                             "info` shows the log; refit from an undamaged copy");
   if (st.data_crc_checked)
     return path + ": " + where + "; the damage is past the messages (the data section CRC " +
            "matches): fitting all " + std::to_string(read);

@@ -376,6 +376,23 @@ void McapReader::scan() {
     st.problem = "not enough memory to read the record after byte " +
                  std::to_string(st.readable_bytes);
   }
+  // A file that ends with a Footer and the closing magic was closed, not cut: a record said
+  // to run past its end has a damaged length.
+  if (!st.complete && !st.damaged && st.file_size >= 2 * kMagicSize + kRecordPrefix + 20 &&
+      st.problem.rfind("file ends inside", 0) == 0) {
+    char tail[kRecordPrefix + 20 + kMagicSize];
+    file_.clear();
+    file_.seekg(static_cast<std::streamoff>(st.file_size - sizeof tail));
+    file_.read(tail, sizeof tail);
+    FieldReader footer(tail, kRecordPrefix);
+    if (static_cast<size_t>(file_.gcount()) == sizeof tail && footer.u8("opcode") == kFooter &&
+        footer.u64("length") == 20 &&
+        std::memcmp(tail + kRecordPrefix + 20, kMagic, kMagicSize) == 0) {
+      st.damaged = true;
+      st.problem += "; but the file ends with its Footer and closing magic, so it was not cut "
+                    "short: that length is damaged";
+    }
+  }
   st.intact_messages = !st.damaged || st.data_crc_checked
                            ? messages_.size()
                            : std::min(verified_messages_, messages_.size());
