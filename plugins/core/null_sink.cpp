@@ -7,9 +7,8 @@ class NullSink : public tether::Node {
   void declare(tether::Spec& s) override {
     s.doc("Discards messages, logging how many arrived and at what rate.");
     in_ = s.input<tether::Any>("in", "any message");
-    s.param("label", "", "name used in the final log line (default: node name)");
+    s.param("label", &label_, "", "name used in the final log line (default: node name)");
   }
-  void start(const tether::Params& p) override { label_ = p.get<std::string>("label"); }
   void process(tether::Context& ctx) override {
     if (count_++ == 0) first_ = ctx.stamp_ns();
     last_ = ctx.stamp_ns();

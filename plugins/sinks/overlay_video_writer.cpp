@@ -21,23 +21,20 @@ class OverlayVideoWriter : public Node {
     window_ = s.input<Window>("window", "search window, drawn dashed-blue").latest().optional();
     truth_ = s.input<Target>("truth", "ground truth (drawn white when its stamp matches)")
                  .latest().optional();
-    s.param("path", "", "output video (.avi: MJPG, .mp4: mp4v, or `fourcc`)").required();
-    s.param("fps", 30.0, "frame rate written in the file").range(0.1, 1000);
-    s.param("fourcc", "", "four-character codec code overriding the extension's default");
+    s.param("path", &path_, "", "output video (.avi: MJPG, .mp4: mp4v, or `fourcc`)").required();
+    s.param("fps", &fps_, 30.0, "frame rate written in the file").range(0.1, 1000);
+    s.param("fourcc", &fourcc_text_, "",
+            "four-character codec code overriding the extension's default");
   }
 
-  void start(const Params& p) override {
-    path_ = p.get<std::string>("path");
-    fps_ = p.get<double>("fps");
+  void start(const Params&) override {
     check_writable(path_, "overlay video");
-    std::string cc = p.get<std::string>("fourcc");
+    std::string cc = fourcc_text_;
     if (cc.empty())
       cc = std::filesystem::path(path_).extension() == ".mp4" ? "mp4v" : "MJPG";
     if (cc.size() != 4)
       throw std::invalid_argument("param 'fourcc' must have four characters, got '" + cc + "'");
     fourcc_ = cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]);
-    writer_.release();
-    frames_ = 0;
   }
 
   void process(Context& ctx) override {
@@ -94,7 +91,7 @@ class OverlayVideoWriter : public Node {
   Input<Target> target_;
   Input<Window> window_;
   Input<Target> truth_;
-  std::string path_;
+  std::string path_, fourcc_text_;
   double fps_ = 30;
   int fourcc_ = 0;
   cv::VideoWriter writer_;

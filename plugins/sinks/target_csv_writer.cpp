@@ -15,17 +15,15 @@ class TargetCsvWriter : public Node {
   void declare(Spec& s) override {
     s.doc("Writes each Target as a CSV row: frame, stamp, present, centre, area, box, truth.");
     in_ = s.input<Target>("target", "target to record");
-    s.param("path", "", "CSV file").required();
+    s.param("path", &path_, "", "CSV file").required();
   }
 
-  void start(const Params& p) override {
-    path_ = p.get<std::string>("path");
+  void start(const Params&) override {
     check_writable(path_, "target CSV");
     out_.open(path_, std::ios::trunc);
     if (!out_) throw std::runtime_error("cannot open target CSV '" + path_ + "' for writing");
     out_ << "frame,stamp_s,present,cx,cy,area,box_x,box_y,box_w,box_h,confidence,"
             "has_truth,truth_x,truth_y,truth_w,truth_h\n";
-    frame_ = 0;
   }
 
   void process(Context& ctx) override {

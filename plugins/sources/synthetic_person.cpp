@@ -14,30 +14,24 @@ class SyntheticPerson : public tether::Node {
     s.doc("Generated frames of a walking person with ground truth (no camera needed).");
     image_ = s.output<tether::Image>("image", "BGR frame");
     truth_ = s.output<tether::Target>("truth", "true face centre, face area and person box");
-    s.param("width", 320, "frame width").range(64, 4096);
-    s.param("height", 240, "frame height").range(48, 4096);
-    s.param("frames", 300, "frames before the end of stream (0: endless)").min(0);
-    s.param("fps", 15.0, "frame rate (stamps; pacing in real-time runs)").range(0.1, 1000);
-    s.param("realtime", true, "pace to fps in real-time runs (false: as fast as possible)");
-    s.param("shirt_bgr", std::vector<double>{200, 60, 30}, "shirt colour, B G R").range(0, 255);
-    s.param("noise", 2.0, "pixel noise standard deviation").range(0, 64);
-    s.param("seed", 1, "random seed of the background and noise");
+    s.param("width", &w_, 320, "frame width").range(64, 4096);
+    s.param("height", &h_, 240, "frame height").range(48, 4096);
+    s.param("frames", &frames_, 300, "frames before the end of stream (0: endless)").min(0);
+    s.param("fps", &fps_, 15.0, "frame rate (stamps; pacing in real-time runs)").range(0.1, 1000);
+    s.param("realtime", &realtime_, true,
+            "pace to fps in real-time runs (false: as fast as possible)");
+    s.param("shirt_bgr", &shirt_bgr_, {200, 60, 30}, "shirt colour, B G R")
+        .range(0, 255)
+        .size(3);
+    s.param("noise", &noise_, 2.0, "pixel noise standard deviation").range(0, 64);
+    s.param("seed", &seed_, 1, "random seed of the background and noise");
   }
 
-  void start(const tether::Params& p) override {
-    w_ = p.get<int>("width");
-    h_ = p.get<int>("height");
-    frames_ = p.get<int64_t>("frames");
-    period_ns_ = static_cast<int64_t>(1e9 / p.get<double>("fps"));
-    realtime_ = p.get<bool>("realtime");
-    auto c = p.get<std::vector<double>>("shirt_bgr");
-    if (c.size() != 3) throw std::invalid_argument("shirt_bgr takes three numbers, B G R");
-    shirt_ = cv::Scalar(c[0], c[1], c[2]);
-    noise_ = p.get<double>("noise");
-    rng_ = cv::RNG(static_cast<uint64_t>(p.get<int64_t>("seed")));
+  void start(const tether::Params&) override {
+    period_ns_ = static_cast<int64_t>(1e9 / fps_);
+    shirt_ = cv::Scalar(shirt_bgr_[0], shirt_bgr_[1], shirt_bgr_[2]);
+    rng_ = cv::RNG(static_cast<uint64_t>(seed_));
     background_ = make_background();
-    k_ = 0;
-    t0_ = 0;
   }
 
   void process(tether::Context& ctx) override {
@@ -112,8 +106,10 @@ class SyntheticPerson : public tether::Node {
   tether::Output<tether::Image> image_;
   tether::Output<tether::Target> truth_;
   int w_ = 320, h_ = 240;
-  int64_t frames_ = 0, period_ns_ = 0, k_ = 0, t0_ = 0;
+  int64_t frames_ = 0, seed_ = 1, period_ns_ = 0, k_ = 0, t0_ = 0;
+  double fps_ = 15;
   bool realtime_ = true;
+  std::vector<double> shirt_bgr_;
   cv::Scalar shirt_;
   double noise_ = 0;
   cv::RNG rng_;

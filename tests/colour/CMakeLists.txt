@@ -15,3 +15,5 @@ tether_add_test(colour_graph_test SOURCES colour_graph_test.cpp LIBRARIES tether
 tether_add_test(colour_model_command_test SOURCES colour_model_command_test.cpp
   LIBRARIES tether_colour opencv_imgproc opencv_imgcodecs)
 add_dependencies(colour_model_command_test tether_cli)  # runs the tether binary
+tether_add_test(colour_dynamic_test SOURCES colour_dynamic_test.cpp
+  LIBRARIES tether_colour opencv_imgproc)

@@ -1,2 +1,3 @@
 tether_add_test(control_laws_test SOURCES control_laws_test.cpp LIBRARIES tether_control_laws)
 tether_add_test(control_nodes_test SOURCES control_nodes_test.cpp)
+tether_add_test(control_dynamic_test SOURCES control_dynamic_test.cpp)

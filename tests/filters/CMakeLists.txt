@@ -1,3 +1,4 @@
 tether_add_test(kalman_cv_model_test SOURCES kalman_cv_model_test.cpp
   LIBRARIES tether_kalman_model)
 tether_add_test(kalman_cv_node_test SOURCES kalman_cv_node_test.cpp)
+tether_add_test(kalman_cv_dynamic_test SOURCES kalman_cv_dynamic_test.cpp LIBRARIES tether_kalman_model)

@@ -33,6 +33,29 @@ ColourPersonDetector::ColourPersonDetector(const DetectorConfig& config, ColourM
   rebuild_tables();
 }
 
+void ColourPersonDetector::set_config(const DetectorConfig& config, bool face_threshold_wins,
+                                      bool shirt_threshold_wins) {
+  if (!(config.face_threshold > 0 && config.face_threshold < 1 && config.shirt_threshold > 0 &&
+        config.shirt_threshold < 1))
+    throw std::invalid_argument("colour detector: thresholds must lie in (0, 1)");
+  const AchromaticCriterion& a = config.achromatic;
+  const AchromaticCriterion& b = config_.achromatic;
+  const bool lut_changed = a.intensity_low != b.intensity_low ||
+                           a.intensity_high != b.intensity_high ||
+                           a.saturation_min != b.saturation_min;
+  for (ColourModelPair& p : models_.pairs) {
+    if (face_threshold_wins) p.face_threshold = 0;  // 0: the configuration's
+    if (shirt_threshold_wins) p.shirt_threshold = 0;
+  }
+  const std::string lighting = config_.lighting;
+  const bool debug = config_.debug;
+  config_ = config;
+  config_.lighting = lighting;
+  config_.debug = debug;
+  if (lut_changed) lut_ = RgLut(config_.achromatic);
+  rebuild_tables();
+}
+
 void ColourPersonDetector::use_pair(int index) {
   pair_ = std::clamp(index, 0, static_cast<int>(models_.pairs.size()) - 1);
   have_last_ = false;

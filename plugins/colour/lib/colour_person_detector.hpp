@@ -63,6 +63,13 @@ class ColourPersonDetector {
   const DetectorConfig& config() const { return config_; }
   /// Switches to pair `index` (tables rebuilt).
   void use_pair(int index);
+  /// New tuning while running (thresholds, achromatic criterion, selection rule, dilations,
+  /// window size; `lighting` and `debug` are kept): the tables are rebuilt. A model pair's own
+  /// calibrated threshold stays in use unless `face_threshold_wins` (`shirt_threshold_wins`):
+  /// then the configuration's replaces it in every pair, as the newest setting. Throws
+  /// std::invalid_argument, leaving the detector as it was, for thresholds outside (0, 1).
+  void set_config(const DetectorConfig& config, bool face_threshold_wins = false,
+                  bool shirt_threshold_wins = false);
 
  private:
   void rebuild_tables();

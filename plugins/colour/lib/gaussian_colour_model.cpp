@@ -103,7 +103,7 @@ YAML::Node write_model(const GaussianColourModel& m) {
 
 }  // namespace
 
-ColourModelSet ColourModelSet::load_yaml(const std::string& path) {
+ColourModelSet ColourModelSet::load_yaml(const std::string& path, const ThresholdCheck& check) {
   YAML::Node root;
   {
     std::ifstream probe(path);
@@ -136,6 +136,13 @@ ColourModelSet ColourModelSet::load_yaml(const std::string& path) {
         m.shirt_threshold >= 1)
       throw std::runtime_error(where(path, p) + ": face_threshold and shirt_threshold must lie "
                                                 "in [0, 1) (0: the detector's)");
+    if (check)
+      for (const char* key : {"face_threshold", "shirt_threshold"}) {
+        const double v = key[0] == 'f' ? m.face_threshold : m.shirt_threshold;
+        if (!p[key] || v == 0) continue;  // 0: the detector's own
+        if (const std::string err = check(key, v); !err.empty())
+          throw std::runtime_error(where(path, p[key]) + ": '" + key + "' " + err);
+      }
     if (set.find(m.name) >= 0)
       throw std::runtime_error(where(path, p) + ": duplicate pair name '" + m.name + "'");
     set.pairs.push_back(m);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -62,8 +63,13 @@ struct ColourModelPair {
 struct ColourModelSet {
   std::vector<ColourModelPair> pairs;
 
-  /// Throws std::runtime_error naming the file, the line and the key on any problem.
-  static ColourModelSet load_yaml(const std::string& path);
+  /// Checks a threshold a pair sets ("face_threshold" or "shirt_threshold"): "" when
+  /// acceptable, else what is wrong with it (the node checks them as its parameters).
+  using ThresholdCheck = std::function<std::string(const std::string& key, double value)>;
+
+  /// Throws std::runtime_error naming the file, the line and the key on any problem,
+  /// including a threshold `check` refuses.
+  static ColourModelSet load_yaml(const std::string& path, const ThresholdCheck& check = {});
   void save_yaml(const std::string& path) const;
   /// Index of the pair called `name`, or -1.
   int find(const std::string& name) const;

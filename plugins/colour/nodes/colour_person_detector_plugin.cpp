@@ -1,4 +1,5 @@
 // colour_person_detector: the paper's face+shirt colour detector as a tether node.
+#include <optional>
 #include <stdexcept>
 #include <tether/plugin.hpp>
 #include <tether/types.hpp>
@@ -20,56 +21,89 @@ class ColourPersonDetectorNode : public Node {
                                          "confidence, present");
     debug_ = s.output<Image>("debug", "search region: red face / blue shirt probability, green "
                                       "selected pixels (only computed when `debug` is true)");
-    s.param("model_file", "", "colour model YAML (`tether colour-model`); empty: fit from "
-                              "`init_box` on the first frame");
-    s.param("init_box", std::vector<double>{}, "[x, y, w, h] person box in the first frame: "
-                                                "face model from its head, shirt from its torso");
-    s.param("lighting", "auto", "model pair to use, or auto (closest scene intensity, next pair "
-                                "after `switch_after_lost` misses)");
-    s.param("face_threshold", 0.1, "min relative probability exp(-d^2/2) of face pixels").range(0.001, 0.999);
-    s.param("shirt_threshold", 0.1, "min relative probability of shirt pixels").range(0.001, 0.999);
-    s.param("max_dilations", 5, "dilation rounds allowed to make face and shirt touch").range(0, 32);
-    s.param("adapt", true, "adapt the models over time (eq. 4)");
-    s.param("switch_after_lost", 10, "auto lighting: misses before trying the next pair").min(1);
-    s.param("intensity_low", 10.0, "achromatic at or below this intensity (1..100)").range(0, 100);
-    s.param("intensity_high", 95.0, "achromatic at or above this intensity (1..100)").range(0, 101);
-    s.param("saturation_min", 10.0, "achromatic at or below this saturation (1..180)").range(0, 180);
-    s.param("min_face_area", 4.0, "px; smaller face candidates are ignored").min(0);
-    s.param("face_area_min_ratio", 0.1, "face area / reference: lower bound").min(0);
-    s.param("face_area_max_ratio", 10.0, "face area / reference: upper bound").min(0);
-    s.param("shirt_area_min_ratio", 0.2, "shirt area / reference: lower bound").min(0);
-    s.param("shirt_area_max_ratio", 10.0, "shirt area / reference: upper bound").min(0);
-    s.param("min_window", 24, "px: smallest search window").min(1);
-    s.param("debug", false, "compute the debug image");
+    s.param("model_file", &model_file_, "", "colour model YAML (`tether colour-model`); empty: "
+                                             "fit from `init_box` on the first frame");
+    s.param("init_box", &init_box_, {}, "[x, y, w, h] person box in the first frame: face "
+                                        "model from its head, shirt from its torso");
+    s.param("lighting", &config_.lighting, "auto", "model pair to use, or auto (closest scene "
+                                                   "intensity, next pair after "
+                                                   "`switch_after_lost` misses)");
+    // Tuning watched while it runs: a change rebuilds the detector's tables before the next
+    // frame (thresholds: the class table; achromatic bounds: the rg LUT too).
+    // A threshold set while running also replaces the one a model file's pair was calibrated
+    // with (at start the pair's own wins, as before).
+    auto retune = [this] { retune_detector(); };
+    s.param("face_threshold", &config_.face_threshold, 0.1,
+            "min relative probability exp(-d^2/2) of face pixels (a model pair's own "
+            "face_threshold wins at start)")
+        .range(0.001, 0.999)
+        .on_change([this] { retune_detector(true, false); });
+    s.param("shirt_threshold", &config_.shirt_threshold, 0.1,
+            "min relative probability of shirt pixels (a model pair's own shirt_threshold wins "
+            "at start)")
+        .range(0.001, 0.999)
+        .on_change([this] { retune_detector(false, true); });
+    s.param("max_dilations", &config_.max_dilations, 5,
+            "dilation rounds allowed to make face and shirt touch")
+        .range(0, 32)
+        .on_change(retune);
+    s.param("adapt", &config_.adapt, true, "adapt the models over time (eq. 4)");
+    s.param("switch_after_lost", &config_.switch_after_lost, 10,
+            "auto lighting: misses before trying the next pair")
+        .min(1);
+    s.param("intensity_low", &config_.achromatic.intensity_low, 10.0,
+            "achromatic at or below this intensity (1..100)")
+        .range(0, 100)
+        .on_change(retune);
+    s.param("intensity_high", &config_.achromatic.intensity_high, 95.0,
+            "achromatic at or above this intensity (1..100)")
+        .range(0, 101)
+        .on_change(retune);
+    s.param("saturation_min", &config_.achromatic.saturation_min, 10.0,
+            "achromatic at or below this saturation (1..180)")
+        .range(0, 180)
+        .on_change(retune);
+    s.param("min_face_area", &config_.selection.min_face_area, 4.0,
+            "px; smaller face candidates are ignored")
+        .min(0)
+        .on_change(retune);
+    s.param("face_area_min_ratio", &config_.selection.face_area_min_ratio, 0.1,
+            "face area / reference: lower bound")
+        .min(0)
+        .on_change(retune);
+    s.param("face_area_max_ratio", &config_.selection.face_area_max_ratio, 10.0,
+            "face area / reference: upper bound")
+        .min(0)
+        .on_change(retune);
+    s.param("shirt_area_min_ratio", &config_.selection.shirt_area_min_ratio, 0.2,
+            "shirt area / reference: lower bound")
+        .min(0)
+        .on_change(retune);
+    s.param("shirt_area_max_ratio", &config_.selection.shirt_area_max_ratio, 10.0,
+            "shirt area / reference: upper bound")
+        .min(0)
+        .on_change(retune);
+    s.param("min_window", &config_.min_window, 24, "px: smallest search window")
+        .min(1)
+        .on_change(retune);
+    s.param("debug", &config_.debug, false, "compute the debug image");
+
+    // The model file is checked with the graph: its thresholds as the parameters above.
+    const std::string file = s.config<std::string>("model_file", "");
+    if (!file.empty()) {
+      models_ = ColourModelSet::load_yaml(file, [&s](const std::string& key, double v) {
+        return s.find_param(key)->check(ParamValue{v});
+      });
+    }
   }
 
-  void start(const Params& p) override {
-    config_ = DetectorConfig{};
-    config_.achromatic.intensity_low = p.get<double>("intensity_low");
-    config_.achromatic.intensity_high = p.get<double>("intensity_high");
-    config_.achromatic.saturation_min = p.get<double>("saturation_min");
-    config_.face_threshold = p.get<double>("face_threshold");
-    config_.shirt_threshold = p.get<double>("shirt_threshold");
-    config_.max_dilations = p.get<int>("max_dilations");
-    config_.adapt = p.get<bool>("adapt");
-    config_.lighting = p.get<std::string>("lighting");
-    config_.switch_after_lost = p.get<int>("switch_after_lost");
-    config_.selection.min_face_area = p.get<double>("min_face_area");
-    config_.selection.face_area_min_ratio = p.get<double>("face_area_min_ratio");
-    config_.selection.face_area_max_ratio = p.get<double>("face_area_max_ratio");
-    config_.selection.shirt_area_min_ratio = p.get<double>("shirt_area_min_ratio");
-    config_.selection.shirt_area_max_ratio = p.get<double>("shirt_area_max_ratio");
-    config_.min_window = p.get<int>("min_window");
-    config_.debug = p.get<bool>("debug");
-    init_box_ = p.get<std::vector<double>>("init_box");
-    const std::string file = p.get<std::string>("model_file");
-    detector_.reset();
-    first_ = true;
+  void start(const Params&) override {
     if (!init_box_.empty() && init_box_.size() != 4)
       throw std::invalid_argument("init_box must be [x, y, w, h], got " +
                                   std::to_string(init_box_.size()) + " numbers");
-    if (!file.empty()) {
-      detector_ = std::make_unique<ColourPersonDetector>(config_, ColourModelSet::load_yaml(file));
+    if (!model_file_.empty()) {
+      if (!models_) models_ = ColourModelSet::load_yaml(model_file_);  // declared without it
+      detector_ = std::make_unique<ColourPersonDetector>(config_, std::move(*models_));
     } else if (init_box_.empty()) {
       throw std::invalid_argument("set model_file (a YAML from `tether colour-model`) or "
                                   "init_box [x, y, w, h] to fit the models on the first frame");
@@ -118,11 +152,19 @@ class ColourPersonDetectorNode : public Node {
   const ColourPersonDetector* detector() const { return detector_.get(); }
 
  private:
+  // A tuning parameter changed (between two frames): the detector takes the new values. Before
+  // the first frame of an init_box run there is no detector yet; it is made from config_.
+  void retune_detector(bool face_threshold = false, bool shirt_threshold = false) {
+    if (detector_) detector_->set_config(config_, face_threshold, shirt_threshold);
+  }
+
   Input<Image> image_;
   Input<Window> window_;
   Output<Target> target_;
   Output<Image> debug_;
   DetectorConfig config_;
+  std::string model_file_;
+  std::optional<ColourModelSet> models_;  ///< read (and checked) when declared with its graph
   std::vector<double> init_box_;
   bool first_ = true;
   std::unique_ptr<ColourPersonDetector> detector_;

@@ -22,6 +22,8 @@ class SlewLimiter {
   double last() const { return last_; }
   void reset(double value = 0) { last_ = value; }
   const SlewLimits& limits() const { return limits_; }
+  /// New limits from the next apply() on; the last command is kept (no jump).
+  void set_limits(const SlewLimits& limits) { limits_ = limits; }
 
  private:
   SlewLimits limits_;
@@ -37,6 +39,8 @@ class PdController {
   void reset() { primed_ = false; }
   double kp() const { return kp_; }
   double kd() const { return kd_; }
+  /// New gains from the next update() on; the previous error is kept for the derivative.
+  void set_gains(double kp, double kd) { kp_ = kp, kd_ = kd; }
 
  private:
   double kp_, kd_;
@@ -53,6 +57,11 @@ class PiController {
   double update(double e, double T);
   void reset() { integral_ = 0; }
   double integral() const { return integral_; }
+  /// New gains and bound from the next update() on; the error integral is kept (and bounded
+  /// anew by that update).
+  void set_gains(double kp, double ki, double integral_limit) {
+    kp_ = kp, ki_ = ki, limit_ = integral_limit;
+  }
 
  private:
   double kp_, ki_, limit_;

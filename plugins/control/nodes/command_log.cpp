@@ -15,14 +15,11 @@ class CommandLog : public Node {
   void declare(Spec& s) override {
     s.doc("Driver placeholder: logs VelocityCommand / PanTiltCommand messages as CSV.");
     in_ = s.input<Any>("command", "a VelocityCommand or PanTiltCommand");
-    s.param("path", "", "CSV file to write; empty: print to stderr");
-    s.param("every", 1, "print every n-th message (stderr only)").range(1, 1000000);
+    s.param("path", &path_, "", "CSV file to write; empty: print to stderr");
+    s.param("every", &every_, 1, "print every n-th message (stderr only)").range(1, 1000000);
   }
 
-  void start(const Params& p) override {
-    path_ = p.get<std::string>("path");
-    every_ = p.get<int>("every");
-    count_ = 0;
+  void start(const Params&) override {
     if (!path_.empty()) {
       file_.open(path_, std::ios::trunc);
       if (!file_)

@@ -27,24 +27,19 @@ struct StampClock {
 };
 
 /// A `[min, max]` list parameter, checked.
-inline std::array<double, 2> interval(const Params& p, const std::string& name) {
-  const auto v = p.get<std::vector<double>>(name);
+inline std::array<double, 2> interval(const std::vector<double>& v, const std::string& name) {
   if (v.size() != 2 || !(v[0] <= v[1]))
     throw std::invalid_argument("param '" + name + "' must be [min, max] with min <= max");
   return {v[0], v[1]};
 }
 
-/// PI gains of a base controller: the `kp`/`ki` params, or the `section` of `gains_file` when
-/// one is given (the file then must have that section).
-inline GainsFile::Pi pi_gains(const Params& p, GainsFile::Pi GainsFile::*section,
+/// The PI gains `section` of the gains file `f`; throws when the file lacks the section.
+inline GainsFile::Pi pi_gains(const std::string& f, GainsFile::Pi GainsFile::*section,
                               const std::string& section_name, const std::string& plugin) {
-  GainsFile::Pi g{p.get<double>("kp"), p.get<double>("ki"), true};
-  if (const std::string f = p.get<std::string>("gains_file"); !f.empty()) {
-    g = GainsFile::load_yaml(f).*section;
-    if (!g.present)
-      throw std::runtime_error(f + ": " + plugin + " needs the '" + section_name +
-                               ": {kp, ki}' section");
-  }
+  GainsFile::Pi g = GainsFile::load_yaml(f).*section;
+  if (!g.present)
+    throw std::runtime_error(f + ": " + plugin + " needs the '" + section_name +
+                             ": {kp, ki}' section");
   return g;
 }
 

@@ -5,6 +5,7 @@
 #include <tether/types.hpp>
 
 #include <cmath>
+#include <optional>
 
 #include "control_laws.hpp"
 #include "control_params.hpp"
@@ -17,31 +18,45 @@ class FaceAreaSpeed : public Node {
     s.doc("PI linear-velocity controller holding the face area at the reference area.");
     target_ = s.input<Target>("target", "tracked target; `area` is the face area in px");
     command_ = s.output<VelocityCommand>("command", "forward speed (m/s); angular 0");
-    s.param("kp", 0.5, "proportional gain, (m/s) per unit error");
-    s.param("ki", 0.05, "integral gain, (m/s) per unit error and second");
-    s.param("gains_file", "", "gains YAML: its 'speed' section overrides kp/ki");
-    s.param("ref_area", 0.0, "face area to hold, px; 0: the first area seen").min(0);
-    s.param("error", "relative_distance",
+    // Gains and limits are tuned while watching: a change applies from the next command.
+    auto retune = [this] { apply(); };
+    s.param("kp", &kp_, 0.5, "proportional gain, (m/s) per unit error").on_change(retune);
+    s.param("ki", &ki_, 0.05, "integral gain, (m/s) per unit error and second")
+        .on_change(retune);
+    s.param("gains_file", &gains_file_, "", "gains YAML: its 'speed' section overrides kp/ki "
+                                            "(a later run-time change applies on top)");
+    s.param("ref_area", &ref_, 0.0, "face area to hold, px; 0: the first area seen").min(0);
+    s.param("error", &error_, "relative_distance",
             "relative_distance: sqrt(ref/area) - 1; relative_area: (ref - area) / ref")
         .choices({"relative_distance", "relative_area"});
-    s.param("max_linear", 0.25, "forward speed limit, m/s (the paper: 0.25)").min(0);
-    s.param("max_reverse", 0.0, "backward speed limit, m/s (0: never reverse)").min(0);
-    s.param("max_linear_accel", 0.5, "acceleration limit, m/s^2").min(0);
-    s.param("deadband", 0.05, "errors smaller than this give no motion").range(0, 1);
-    s.param("default_period", 1.0 / 30, "period used when stamps do not advance, s")
+    s.param("max_linear", &max_linear_, 0.25, "forward speed limit, m/s (the paper: 0.25)")
+        .min(0)
+        .on_change(retune);
+    s.param("max_reverse", &max_reverse_, 0.0, "backward speed limit, m/s (0: never reverse)")
+        .min(0)
+        .on_change(retune);
+    s.param("max_linear_accel", &max_accel_, 0.5, "acceleration limit, m/s^2")
+        .min(0)
+        .on_change(retune);
+    s.param("deadband", &deadband_, 0.05, "errors smaller than this give no motion")
+        .range(0, 1)
+        .dynamic();
+    s.param("default_period", &default_T_, 1.0 / 30,
+            "period used when stamps do not advance, s")
         .range(1e-6, 10);
+    if (const std::string f = s.config<std::string>("gains_file", ""); !f.empty())
+      file_gains_ = pi_gains(f, &GainsFile::speed, "speed", "face_area_speed");
   }
 
-  void start(const Params& p) override {
-    const GainsFile::Pi gains = pi_gains(p, &GainsFile::speed, "speed", "face_area_speed");
-    const double vmax = p.get<double>("max_linear");
-    pi_ = PiController(gains.kp, gains.ki, vmax);
-    limiter_ = SlewLimiter({vmax, -p.get<double>("max_reverse"), p.get<double>("max_linear_accel")});
-    ref_ = p.get<double>("ref_area");
-    distance_error_ = p.get<std::string>("error") == "relative_distance";
-    deadband_ = p.get<double>("deadband");
-    default_T_ = p.get<double>("default_period");
-    clock_ = {};
+  void start(const Params&) override {
+    if (!gains_file_.empty()) {
+      const GainsFile::Pi g = file_gains_ ? *file_gains_
+                                          : pi_gains(gains_file_, &GainsFile::speed, "speed",
+                                                     "face_area_speed");
+      kp_ = g.kp, ki_ = g.ki;
+    }
+    apply();
+    distance_error_ = error_ == "relative_distance";
   }
 
   void process(Context& ctx) override {
@@ -64,10 +79,18 @@ class FaceAreaSpeed : public Node {
   double reference_area() const { return ref_; }
 
  private:
+  void apply() {
+    pi_.set_gains(kp_, ki_, max_linear_);
+    limiter_.set_limits({max_linear_, -max_reverse_, max_accel_});
+  }
+
   Input<Target> target_;
   Output<VelocityCommand> command_;
   PiController pi_;
   SlewLimiter limiter_;
+  double kp_ = 0, ki_ = 0, max_linear_ = 0, max_reverse_ = 0, max_accel_ = 0;
+  std::string gains_file_, error_;
+  std::optional<GainsFile::Pi> file_gains_;  ///< read (and checked) when declared
   double ref_ = 0, deadband_ = 0, default_T_ = 1.0 / 30;
   bool distance_error_ = true;
   StampClock clock_;

@@ -14,14 +14,12 @@ class VelocityMux : public Node {
     angular_ = s.input<VelocityCommand>("angular", "its `angular` field is used");
     command_ = s.output<VelocityCommand>("command", "linear and angular together");
     s.sync(SyncPolicy::Any);
-    s.param("timeout", 0.5, "a component older than this (s, by stamp) is taken as 0")
+    s.param("timeout", &timeout_s_, 0.5,
+            "a component older than this (s, by stamp) is taken as 0")
         .range(0, 1e6);
   }
 
-  void start(const Params& p) override {
-    timeout_ns_ = static_cast<int64_t>(p.get<double>("timeout") * 1e9);
-    lin_ = ang_ = {};
-  }
+  void start(const Params&) override { timeout_ns_ = static_cast<int64_t>(timeout_s_ * 1e9); }
 
   void process(Context& ctx) override {
     const int64_t now = ctx.stamp_ns();
@@ -40,6 +38,7 @@ class VelocityMux : public Node {
   }
   Input<VelocityCommand> linear_, angular_;
   Output<VelocityCommand> command_;
+  double timeout_s_ = 0.5;
   int64_t timeout_ns_ = 0;
   Held lin_, ang_;
 };

@@ -37,7 +37,7 @@ Eigen::Vector2d pair(const YAML::Node& n, const std::string& source, const std::
 
 }  // namespace
 
-KalmanCvModel KalmanCvModel::load_yaml(const std::string& path) {
+KalmanCvModel KalmanCvModel::load_yaml(const std::string& path, const ValueCheck& check) {
   std::ifstream in(path);
   if (!in)
     throw std::runtime_error(path + ": cannot open Kalman model file (write one with "
@@ -49,10 +49,11 @@ KalmanCvModel KalmanCvModel::load_yaml(const std::string& path) {
     throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) +
                              ": malformed YAML: " + e.msg);
   }
-  return from_yaml(root, path);
+  return from_yaml(root, path, check);
 }
 
-KalmanCvModel KalmanCvModel::from_yaml(const YAML::Node& root, const std::string& source) {
+KalmanCvModel KalmanCvModel::from_yaml(const YAML::Node& root, const std::string& source,
+                                       const ValueCheck& check) {
   if (!root.IsMap())
     throw std::runtime_error(source + ": Kalman model must be a YAML map with keys model, q, r");
   if (root["model"] && root["model"].as<std::string>("") != "constant_velocity")
@@ -60,17 +61,34 @@ KalmanCvModel KalmanCvModel::from_yaml(const YAML::Node& root, const std::string
                              root["model"].as<std::string>("?") +
                              "' is not supported; expected 'constant_velocity'");
   if (!root["q"]) throw std::runtime_error(source + ": missing key 'q: [qx, qy]'");
+  // The element a check refuses is named by its own line and column ("element 2 ..." of a
+  // pair; r_matrix: the diagonal entry).
+  auto checked = [&](const std::string& key, const YAML::Node& at, const Eigen::Vector2d& v,
+                     const YAML::Node& first, const YAML::Node& second) {
+    if (!check) return;
+    const std::string err = check(key, {v(0), v(1)});
+    if (err.empty()) return;
+    const YAML::Node& n = err.rfind("element 2", 0) == 0 ? second
+                          : err.rfind("element 1", 0) == 0 ? first
+                                                            : at;
+    throw std::runtime_error(where(source, n) + ": '" + key + "' " + err);
+  };
   KalmanCvModel m;
-  m.q = pair(root["q"], source, "q");
+  const YAML::Node q = root["q"];
+  m.q = pair(q, source, "q");
+  checked("q", q, m.q, q[0], q[1]);
   if (root["r_matrix"]) {
-    const YAML::Node& r = root["r_matrix"];
+    const YAML::Node r = root["r_matrix"];
     if (!r.IsSequence() || r.size() != 2)
       throw std::runtime_error(where(source, r) +
                                ": 'r_matrix' must be [[rxx, rxy], [rxy, ryy]]");
     Eigen::Vector2d r0 = pair(r[0], source, "r_matrix"), r1 = pair(r[1], source, "r_matrix");
     m.R << r0(0), r0(1), r1(0), r1(1);
+    checked("r", r, {r0(0), r1(1)}, r[0][0], r[1][1]);
   } else if (root["r"]) {
-    Eigen::Vector2d r = pair(root["r"], source, "r");
+    const YAML::Node rn = root["r"];
+    Eigen::Vector2d r = pair(rn, source, "r");
+    checked("r", rn, r, rn[0], rn[1]);
     m.R = r.asDiagonal();
   } else {
     throw std::runtime_error(source + ": missing key 'r: [rx, ry]' (or 'r_matrix')");
@@ -148,6 +166,12 @@ double Innovation::nis() const { return nu.dot(S.ldlt().solve(nu)); }
 
 KalmanCv::KalmanCv(KalmanCvModel model, Gain gain) : model_(std::move(model)), gain_(gain) {
   model_.validate();
+}
+
+void KalmanCv::set_model(const KalmanCvModel& model) {
+  model.validate();
+  model_ = model;
+  steady_cache_.clear();
 }
 
 void KalmanCv::initialize(const Eigen::Vector2d& z, double velocity_variance) {

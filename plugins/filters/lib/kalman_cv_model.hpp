@@ -5,8 +5,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace tether::filters {
 
@@ -16,12 +18,18 @@ struct KalmanCvModel {
   Eigen::Vector2d q{500.0, 500.0};
   Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * 4.0;
 
+  /// Checks the numbers a file gives for "q" or "r" (r_matrix: its diagonal [rxx, ryy]): ""
+  /// when acceptable, else what is wrong (a node checks them as its q and r parameters).
+  using ValueCheck =
+      std::function<std::string(const std::string& key, const std::vector<double>& values)>;
+
   /// Reads `model: constant_velocity`, `q: [qx, qy]`, and `r: [rx, ry]` or
   /// `r_matrix: [[rxx, rxy], [rxy, ryy]]`. Throws std::runtime_error naming the file, line
-  /// and key on a missing file or a malformed value.
-  static KalmanCvModel load_yaml(const std::string& path);
+  /// and key on a missing file or a malformed value, or one `check` refuses.
+  static KalmanCvModel load_yaml(const std::string& path, const ValueCheck& check = {});
   /// Same, from a parsed node; `source` names it in errors.
-  static KalmanCvModel from_yaml(const YAML::Node& node, const std::string& source);
+  static KalmanCvModel from_yaml(const YAML::Node& node, const std::string& source,
+                                 const ValueCheck& check = {});
   /// Writes the YAML read by load_yaml (`r` when R is diagonal, else `r_matrix`).
   void save_yaml(const std::string& path) const;
   /// Throws std::invalid_argument when q < 0, not finite, or R not symmetric positive definite.
@@ -69,6 +77,9 @@ class KalmanCv {
   const Eigen::Matrix4d& P() const { return P_; }
   Eigen::Vector2d position() const { return {x_(0), x_(2)}; }
   const KalmanCvModel& model() const { return model_; }
+  /// A new noise model from the next step on (state and P kept; the steady-state gains are
+  /// recomputed). Throws std::invalid_argument, keeping the old model, when it is invalid.
+  void set_model(const KalmanCvModel& model);
   Gain gain_mode() const { return gain_; }
 
   /// Steady-state prior covariance and gain for period T (discrete Riccati iteration).

@@ -23,52 +23,65 @@ class KalmanCvNode : public Node {
     target_ = s.output<Target>("target", "filtered target; present while tracked or coasting");
     estimate_ = s.output<StateEstimate>("estimate", "state [X, Xdot, Y, Ydot] and P");
     window_ = s.output<Window>("window", "predicted search window for the next frame");
-    s.param("q", std::vector<double>{2000.0, 2000.0},
+    // q and r are tuned while watching: a change takes effect from the next measurement, the
+    // steady-state gain (gain: steady_state) recomputed for the new noise.
+    s.param("q", &q_, {2000.0, 2000.0},
             "white-acceleration spectral density per axis [qx, qy], (px/s^2)^2*s")
-        .min(0);
-    s.param("r", std::vector<double>{9.0, 9.0}, "measurement variance per axis [rx, ry], px^2")
-        .min(1e-9);
-    s.param("model_file", "", "YAML model (model/q/r, from `tether fit kalman`); overrides q, r");
-    s.param("gain", "full", "full: gain from the propagated P; steady_state: the off-line "
-                            "gain of the paper, per frame period")
+        .min(0)
+        .size(2)
+        .on_change([this] { retune(true, false); });
+    s.param("r", &r_, {9.0, 9.0}, "measurement variance per axis [rx, ry], px^2")
+        .min(1e-9)
+        .size(2)
+        .on_change([this] { retune(false, true); });
+    s.param("model_file", &model_file_, "",
+            "YAML model (model/q/r, from `tether fit kalman`); overrides q, r (a later run-time "
+            "change of q or r applies on top of it)");
+    s.param("gain", &gain_mode_, "full", "full: gain from the propagated P; steady_state: the "
+                                         "off-line gain of the paper, per frame period")
         .choices({"full", "steady_state"});
-    s.param("window_scale", 2.0, "search window = person box times this factor").range(1, 20);
-    s.param("window_sigma", 3.0, "plus this many predicted position sigmas on each side")
-        .range(0, 20);
-    s.param("min_window", 24.0, "smallest window side, px").range(1, 1e5);
-    s.param("max_misses", 5, "consecutive misses before the target is lost").range(0, 10000);
-    s.param("gate", 0.0, "reject measurements whose innovation NIS exceeds this (chi-square, "
-                         "2 dof; 13.8 = 99.9%); 0: off").min(0);
-    s.param("initial_velocity_std", 100.0, "velocity std at track start, px/s").min(0);
-    s.param("default_period", 1.0 / 30, "period used when stamps do not advance, s")
+    s.param("window_scale", &window_scale_, 2.0, "search window = person box times this factor")
+        .range(1, 20)
+        .dynamic();
+    s.param("window_sigma", &window_sigma_, 3.0,
+            "plus this many predicted position sigmas on each side")
+        .range(0, 20)
+        .dynamic();
+    s.param("min_window", &min_window_, 24.0, "smallest window side, px").range(1, 1e5);
+    s.param("max_misses", &max_misses_, 5, "consecutive misses before the target is lost")
+        .range(0, 10000)
+        .dynamic();
+    s.param("gate", &gate_, 0.0, "reject measurements whose innovation NIS exceeds this "
+                                 "(chi-square, 2 dof; 13.8 = 99.9%); 0: off")
+        .min(0)
+        .dynamic();
+    s.param("initial_velocity_std", &v0_std_, 100.0, "velocity std at track start, px/s").min(0);
+    s.param("default_period", &default_T_, 1.0 / 30, "period used when stamps do not advance, s")
         .range(1e-6, 10);
-    s.param("max_period", 2.0, "a gap longer than this restarts the track, s").range(1e-6, 1e6);
+    s.param("max_period", &max_T_, 2.0, "a gap longer than this restarts the track, s")
+        .range(1e-6, 1e6);
+
+    // A model file stands for q and r: it is read when the graph is checked, and its numbers
+    // are checked as those parameters are (length, finite, range), with its line and column.
+    for (auto [name, spec] : {std::pair{"q", &q_spec_}, std::pair{"r", &r_spec_}}) {
+      *spec = *s.find_param(name);
+      spec->bind = nullptr;  // only its checks are kept
+      spec->on_change = nullptr;
+    }
+    const std::string file = s.config<std::string>("model_file", "");
+    if (!file.empty()) file_model_ = load_model(file);
   }
 
-  void start(const Params& p) override {
+  void start(const Params&) override {
     KalmanCvModel m;
-    const std::string file = p.get<std::string>("model_file");
-    if (!file.empty()) {
-      m = KalmanCvModel::load_yaml(file);
+    if (!model_file_.empty()) {
+      m = file_model_ ? *file_model_ : load_model(model_file_);
     } else {
-      const auto q = p.get<std::vector<double>>("q"), r = p.get<std::vector<double>>("r");
-      if (q.size() != 2) throw std::invalid_argument("param 'q' needs two values [qx, qy]");
-      if (r.size() != 2) throw std::invalid_argument("param 'r' needs two values [rx, ry]");
-      m.q = {q[0], q[1]};
-      m.R = Eigen::Vector2d(r[0], r[1]).asDiagonal();
+      m.q = {q_[0], q_[1]};
+      m.R = Eigen::Vector2d(r_[0], r_[1]).asDiagonal();
     }
-    kf_.emplace(m, p.get<std::string>("gain") == "steady_state" ? KalmanCv::Gain::SteadyState
-                                                                 : KalmanCv::Gain::Full);
-    window_scale_ = p.get<double>("window_scale");
-    window_sigma_ = p.get<double>("window_sigma");
-    min_window_ = p.get<double>("min_window");
-    max_misses_ = p.get<int>("max_misses");
-    gate_ = p.get<double>("gate");
-    v0_var_ = std::pow(p.get<double>("initial_velocity_std"), 2);
-    default_T_ = p.get<double>("default_period");
-    max_T_ = p.get<double>("max_period");
-    misses_ = 0;
-    last_stamp_.reset();
+    kf_.emplace(m, gain_mode_ == "steady_state" ? KalmanCv::Gain::SteadyState
+                                                 : KalmanCv::Gain::Full);
   }
 
   void process(Context& ctx) override {
@@ -93,7 +106,7 @@ class KalmanCvNode : public Node {
         }
       }
     } else if (seen) {
-      kf_->initialize({z->center.x, z->center.y}, v0_var_);
+      kf_->initialize({z->center.x, z->center.y}, std::pow(v0_std_, 2));
       period_ = default_T_;
       used = true;
     }
@@ -137,6 +150,25 @@ class KalmanCvNode : public Node {
   }
 
  private:
+  // Reads a model file, checking its q and r (r_matrix: its variances) against the q and r
+  // declarations, so that a file is refused for what the graph file would be refused for.
+  KalmanCvModel load_model(const std::string& file) const {
+    return KalmanCvModel::load_yaml(
+        file, [this](const std::string& key, const std::vector<double>& values) {
+          return (key == "q" ? q_spec_ : r_spec_).check(ParamValue{values});
+        });
+  }
+
+  // q or r changed while running: the filter uses the new noise model from the next step
+  // (the other one stays as it was, a model file's included; a new r is diagonal).
+  void retune(bool q, bool r) {
+    if (!kf_) return;
+    KalmanCvModel m = kf_->model();
+    if (q) m.q = {q_[0], q_[1]};
+    if (r) m.R = Eigen::Vector2d(r_[0], r_[1]).asDiagonal();
+    kf_->set_model(m);
+  }
+
   // Where the person should be next frame: the box moved to the predicted centre, enlarged by
   // window_scale plus window_sigma predicted standard deviations (grows while coasting).
   Window predicted_window() const {
@@ -162,7 +194,11 @@ class KalmanCvNode : public Node {
   Output<StateEstimate> estimate_;
   Output<Window> window_;
   std::optional<KalmanCv> kf_;
-  double window_scale_ = 2, window_sigma_ = 3, min_window_ = 24, gate_ = 0, v0_var_ = 1e4;
+  std::vector<double> q_, r_;
+  std::string model_file_, gain_mode_;
+  std::optional<KalmanCvModel> file_model_;  ///< read (and checked) when declared
+  ParamSpec q_spec_, r_spec_;                 ///< the q and r declarations, for model files
+  double window_scale_ = 2, window_sigma_ = 3, min_window_ = 24, gate_ = 0, v0_std_ = 100;
   double default_T_ = 1.0 / 30, max_T_ = 2, period_ = 1.0 / 30;
   int max_misses_ = 5, misses_ = 0;
   std::optional<int64_t> last_stamp_;

@@ -31,31 +31,26 @@ class McapPlayer : public Node {
     velocity_ = s.output<VelocityCommand>("velocity", "base commands (tether.VelocityCommand)");
     pantilt_ = s.output<PanTiltCommand>("pantilt", "camera head commands (tether.PanTiltCommand)");
     odometry_ = s.output<OdometryPose>("odometry", "base poses (foxglove.Odometry)");
-    s.param("path", "", "MCAP log to replay").required();
-    for (const Port& p : ports())
-      s.param(std::string(p.name) + "_topic", "",
-              std::string("topic replayed on output '") + p.name + "' (" + p.type + ")");
-    s.param("rate", 1.0, "replay speed: 1 recorded speed, 2 twice as fast, 0 as fast as possible")
+    s.param("path", &path_, "", "MCAP log to replay").required();
+    for (size_t i = 0; i < kPorts; ++i)
+      s.param(std::string(ports()[i].name) + "_topic", &chosen_[i], "",
+              std::string("topic replayed on output '") + ports()[i].name + "' (" +
+                  ports()[i].type + ")");
+    s.param("rate", &rate_, 1.0,
+            "replay speed: 1 recorded speed, 2 twice as fast, 0 as fast as possible")
         .range(0, 1e6);
   }
 
-  void start(const Params& p) override {
-    path_ = p.get<std::string>("path");
-    rate_ = p.get<double>("rate");
+  void start(const Params&) override {
     reader_ = std::make_unique<McapReader>(path_);
     if (!reader_->status().complete)
       spdlog::warn("mcap_player: '{}': {}; replaying the readable part", path_,
                    reader_->status().describe(reader_->messages().size()));
 
-    std::array<std::string, kPorts> chosen;
-    bool any_set = false;
-    for (size_t i = 0; i < kPorts; ++i) {
-      chosen[i] = p.get<std::string>(std::string(ports()[i].name) + "_topic");
-      any_set = any_set || !chosen[i].empty();
-    }
-    if (!any_set) auto_select(chosen);
+    std::array<std::string, kPorts> chosen = chosen_;
+    if (std::all_of(chosen.begin(), chosen.end(), [](const std::string& t) { return t.empty(); }))
+      auto_select(chosen);
 
-    queue_.clear();
     std::map<uint16_t, int> port_of_channel;
     for (size_t i = 0; i < kPorts; ++i) {
       if (chosen[i].empty()) continue;
@@ -81,8 +76,6 @@ class McapPlayer : public Node {
     std::stable_sort(queue_.begin(), queue_.end(), [](const Item& a, const Item& b) {
       return a.ref.log_time < b.ref.log_time;
     });
-    next_ = 0;
-    first_steady_ns_ = -1;
   }
 
   void process(Context& ctx) override {
@@ -196,6 +189,7 @@ class McapPlayer : public Node {
   Output<OdometryPose> odometry_;
 
   std::string path_;
+  std::array<std::string, kPorts> chosen_;  ///< the `<port>_topic` params
   double rate_ = 1.0;
   std::unique_ptr<McapReader> reader_;
   std::vector<Item> queue_;

@@ -28,26 +28,27 @@ class McapRecorder : public Node {
                                 " of `topics`")
                    .optional();
     s.sync(SyncPolicy::Any);
-    s.param("path", "", "log file to write (.mcap); overwritten, folders created").required();
-    s.param("topics", "",
+    s.param("path", &path_, "", "log file to write (.mcap); overwritten, folders created")
+        .required();
+    s.param("topics", &topics_text_, "",
             "comma-separated topic names for in0, in1, ... (missing or empty: /in0, /in1...)");
-    s.param("image_format", "jpeg", "how images are stored: jpeg, png (lossless) or raw")
+    s.param("image_format", &image_format_, "jpeg",
+            "how images are stored: jpeg, png (lossless) or raw")
         .choices({"jpeg", "png", "raw"});
-    s.param("jpeg_quality", 90, "JPEG quality").range(1, 100);
-    s.param("png_level", 1, "PNG zlib level (0 none, 9 smallest)").range(0, 9);
-    s.param("flush", true,
+    s.param("jpeg_quality", &images_.jpeg_quality, 90, "JPEG quality").range(1, 100);
+    s.param("png_level", &images_.png_level, 1, "PNG zlib level (0 none, 9 smallest)")
+        .range(0, 9);
+    s.param("flush", &flush_, true,
             "flush each message to the OS (survives kill -9); false: buffered, faster");
   }
 
-  void start(const Params& p) override {
-    topics_ = parse_topics(p.get<std::string>("topics"));
-    images_.format = parse_image_format(p.get<std::string>("image_format"));
-    images_.jpeg_quality = p.get<int>("jpeg_quality");
-    images_.png_level = p.get<int>("png_level");
+  void start(const Params&) override {
+    topics_ = parse_topics(topics_text_);
+    images_.format = parse_image_format(image_format_);
     McapWriterOptions o;
-    o.flush_each_message = p.get<bool>("flush");
+    o.flush_each_message = flush_;
     channel_.fill(-1);
-    const std::filesystem::path path = p.get<std::string>("path");
+    const std::filesystem::path path = path_;
     std::error_code ec;  // a folder that cannot be made is reported by the writer's open
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
     writer_ = std::make_unique<McapWriter>(path.string(), o);
@@ -119,6 +120,8 @@ class McapRecorder : public Node {
 
   std::array<Input<Any>, kInputs> in_;
   std::array<int, kInputs> channel_{};
+  std::string path_, topics_text_, image_format_;
+  bool flush_ = true;
   std::vector<std::string> topics_;
   ImageEncodeOptions images_;
   std::unique_ptr<McapWriter> writer_;

@@ -13,26 +13,22 @@ class OtbSource : public Node {
     s.doc("OTB image sequence (img/%04d.jpg + groundtruth_rect.txt): frames and ground truth.");
     image_ = s.output<Image>("image", "frame (bgr8)");
     truth_ = s.output<Target>("truth", "ground truth of the frame: has_truth, truth (x,y,w,h)");
-    s.param("path", "", "sequence folder").required();
-    s.param("fps", 30.0, "frame rate for stamps and pacing").range(0.1, 1000);
-    s.param("realtime", false, "pace frames to `fps`; false: as fast as possible");
-    s.param("loop", false, "start again after the last frame");
-    s.param("first_frame", 1, "1-based frame to start at").min(1);
-    s.param("max_frames", 0, "stop after this many frames (0: all)").min(0);
+    s.param("path", &path_, "", "sequence folder").required();
+    s.param("fps", &fps_, 30.0, "frame rate for stamps and pacing").range(0.1, 1000);
+    s.param("realtime", &realtime_, false, "pace frames to `fps`; false: as fast as possible");
+    s.param("loop", &loop_, false, "start again after the last frame");
+    s.param("first_frame", &first_frame_, 1, "1-based frame to start at").min(1);
+    s.param("max_frames", &max_frames_, 0, "stop after this many frames (0: all)").min(0);
   }
 
-  void start(const Params& p) override {
-    seq_ = OtbSequence::load(p.get<std::string>("path"));
-    period_ns_ = static_cast<int64_t>(1e9 / p.get<double>("fps"));
-    realtime_ = p.get<bool>("realtime");
-    loop_ = p.get<bool>("loop");
-    first_ = static_cast<size_t>(p.get<int64_t>("first_frame") - 1);
-    max_frames_ = p.get<int64_t>("max_frames");
+  void start(const Params&) override {
+    seq_ = OtbSequence::load(path_);
+    period_ns_ = static_cast<int64_t>(1e9 / fps_);
+    first_ = static_cast<size_t>(first_frame_ - 1);
     if (first_ >= seq_.size())
       throw std::invalid_argument("first_frame " + std::to_string(first_ + 1) + " beyond the " +
                                   std::to_string(seq_.size()) + " frames of " + seq_.dir);
     next_ = first_;
-    sent_ = 0;
     t0_ns_ = now_ns();
   }
 
@@ -69,6 +65,9 @@ class OtbSource : public Node {
   Output<Image> image_;
   Output<Target> truth_;
   OtbSequence seq_;
+  std::string path_;
+  double fps_ = 30;
+  int64_t first_frame_ = 1;
   int64_t period_ns_ = 0, t0_ns_ = 0, max_frames_ = 0, sent_ = 0;
   size_t first_ = 0, next_ = 0;
   bool realtime_ = false, loop_ = false;

@@ -15,29 +15,23 @@ class VideoSource : public Node {
   void declare(Spec& s) override {
     s.doc("Camera or video file through cv::VideoCapture; one bgr8 Image per frame.");
     out_ = s.output<Image>("image", "captured frame (bgr8)");
-    s.param("path", "", "video file, V4L2 device path (/dev/video0) or GStreamer pipeline; "
-                        "empty: use `device`");
-    s.param("device", -1, "camera index (used when path is empty)").min(-1);
-    s.param("width", 0, "requested frame width (0: as delivered); frames of another size are "
-                        "resized").range(0, 16384);
-    s.param("height", 0, "requested frame height (0: as delivered)").range(0, 16384);
-    s.param("fps", 0.0, "requested camera rate; for files the playback rate (0: the file's)")
-        .range(0, 1000);
-    s.param("loop", false, "files: start again at the end");
-    s.param("realtime", true, "pace files to their frame rate; false: as fast as possible "
-                              "(stamps then follow the frame rate, not the wall clock)");
-    s.param("max_frames", 0, "stop after this many frames (0: no limit)").min(0);
+    s.param("path", &path_, "", "video file, V4L2 device path (/dev/video0) or GStreamer "
+                                "pipeline; empty: use `device`");
+    s.param("device", &device_, -1, "camera index (used when path is empty)").min(-1);
+    s.param("width", &width_, 0, "requested frame width (0: as delivered); frames of another "
+                                 "size are resized").range(0, 16384);
+    s.param("height", &height_, 0, "requested frame height (0: as delivered)").range(0, 16384);
+    s.param("fps", &fps_, 0.0, "requested camera rate; for files the playback rate (0: the "
+                               "file's)").range(0, 1000);
+    s.param("loop", &loop_, false, "files: start again at the end");
+    s.param("realtime", &realtime_, true, "pace files to their frame rate; false: as fast as "
+                                          "possible (stamps then follow the frame rate, not "
+                                          "the wall clock)");
+    s.param("max_frames", &max_frames_, 0, "stop after this many frames (0: no limit)").min(0);
   }
 
-  void start(const Params& p) override {
-    path_ = p.get<std::string>("path");
-    const int device = p.get<int>("device");
-    width_ = p.get<int>("width");
-    height_ = p.get<int>("height");
-    loop_ = p.get<bool>("loop");
-    realtime_ = p.get<bool>("realtime");
-    max_frames_ = p.get<int64_t>("max_frames");
-    if (path_.empty() && device < 0)
+  void start(const Params&) override {
+    if (path_.empty() && device_ < 0)
       throw std::invalid_argument("set `path` (file or /dev/videoN) or `device` (camera index)");
     live_ = path_.empty() || path_.rfind("/dev/video", 0) == 0;
     // Plain file paths are checked first: OpenCV's own message for a missing file is cryptic.
@@ -46,8 +40,8 @@ class VideoSource : public Node {
                                  path_.find('%') != std::string::npos;
     if (!path_.empty() && !live_ && !url_or_pipeline && !std::filesystem::exists(path_))
       throw std::runtime_error("video file '" + path_ + "' does not exist");
-    const bool ok = path_.empty() ? cap_.open(device) : cap_.open(path_);
-    source_name_ = path_.empty() ? "camera " + std::to_string(device) : "'" + path_ + "'";
+    const bool ok = path_.empty() ? cap_.open(device_) : cap_.open(path_);
+    source_name_ = path_.empty() ? "camera " + std::to_string(device_) : "'" + path_ + "'";
     if (!ok || !cap_.isOpened())
       throw std::runtime_error("cannot open " + source_name_ +
                                (live_ ? " (is the camera connected and readable?)"
@@ -55,13 +49,12 @@ class VideoSource : public Node {
     if (live_) {
       if (width_ > 0) cap_.set(cv::CAP_PROP_FRAME_WIDTH, width_);
       if (height_ > 0) cap_.set(cv::CAP_PROP_FRAME_HEIGHT, height_);
-      if (p.get<double>("fps") > 0) cap_.set(cv::CAP_PROP_FPS, p.get<double>("fps"));
+      if (fps_ > 0) cap_.set(cv::CAP_PROP_FPS, fps_);
     }
-    double fps = p.get<double>("fps");
+    double fps = fps_;
     if (fps <= 0) fps = cap_.get(cv::CAP_PROP_FPS);
     if (!(fps > 0 && fps < 1000)) fps = 30;  // some containers report 0 or garbage
     period_ns_ = static_cast<int64_t>(1e9 / fps);
-    frame_ = 0;
     t0_ns_ = now_ns();
   }
 
@@ -104,7 +97,8 @@ class VideoSource : public Node {
   Output<Image> out_;
   cv::VideoCapture cap_;
   std::string path_, source_name_;
-  int width_ = 0, height_ = 0;
+  int device_ = -1, width_ = 0, height_ = 0;
+  double fps_ = 0;
   bool loop_ = false, realtime_ = true, live_ = false, looped_ = false;
   int64_t max_frames_ = 0, frame_ = 0, period_ns_ = 0, t0_ns_ = 0;
 };
