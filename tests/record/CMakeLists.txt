@@ -11,6 +11,10 @@ tether_add_test(record_graph_test SOURCES recorder_player_test.cpp record_test_n
   LIBRARIES tether_mcap)
 # The graph tests load mcap_recorder/mcap_player and tick_source from the build tree.
 add_dependencies(record_graph_test tether_record tether_core_nodes)
+# The recorder's inputs follow its topics (in0..inN-1).
+tether_add_test(record_inputs_test SOURCES recorder_inputs_test.cpp record_test_nodes.cpp
+  LIBRARIES tether_mcap)
+add_dependencies(record_inputs_test tether_record)
 
 # Crash safety: a child process that records until it is killed or interrupted.
 add_executable(record_crash_child crash_child.cpp)

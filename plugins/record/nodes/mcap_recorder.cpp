@@ -1,13 +1,15 @@
 // mcap_recorder: writes every message arriving on its inputs to one MCAP log, with its stamp.
-// Inputs in0..in7 take any recordable type; `topics` names them. A channel is created when its
+// One input per topic listed in `topics` (in0..inN-1, read when the graph is checked, so an
+// edge to an input past the list is a graph error); without `topics`, eight inputs in0..in7
+// recorded as /in0../in7. Inputs take any recordable type. A channel is created when its
 // first message arrives (its type is known only then). Each message is flushed to the OS at
 // once, so a kill or crash keeps everything written before; stop() (normal end, SIGINT, or a
 // failure elsewhere) adds the summary and footer.
-#include <array>
 #include <filesystem>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <tether/plugin.hpp>
 
@@ -18,20 +20,27 @@ namespace tether::record {
 
 class McapRecorder : public Node {
  public:
-  static constexpr int kInputs = 8;
+  /// Inputs when no `topics` are configured (what `tether inspect` shows).
+  static constexpr int kDefaultInputs = 8;
 
   void declare(Spec& s) override {
     s.doc("Records its inputs (any recordable type) to an MCAP log readable by Foxglove.");
-    for (int i = 0; i < kInputs; ++i)
-      in_[i] = s.input<Any>("in" + std::to_string(i),
-                            "stream to record, as topic number " + std::to_string(i) +
-                                " of `topics`")
-                   .optional();
+    // The inputs follow the configured topics: one per listed topic.
+    topics_ = parse_topics(s.config<std::string>("topics", ""));
+    const int inputs = topics_.empty() ? kDefaultInputs : static_cast<int>(topics_.size());
+    for (int i = 0; i < inputs; ++i)
+      in_.push_back(s.input<Any>("in" + std::to_string(i),
+                                 topics_.empty()
+                                     ? "stream to record, as topic number " + std::to_string(i) +
+                                           " of `topics`"
+                                     : "stream recorded as topic '" + topic(i) + "'")
+                        .optional());
     s.sync(SyncPolicy::Any);
     s.param("path", &path_, "", "log file to write (.mcap); overwritten, folders created")
         .required();
     s.param("topics", &topics_text_, "",
-            "comma-separated topic names for in0, in1, ... (missing or empty: /in0, /in1...)");
+            "comma-separated topic names for in0, in1, ..., one input each (an empty entry: "
+            "/inN; none: eight inputs recorded as /in0../in7)");
     s.param("image_format", &image_format_, "jpeg",
             "how images are stored: jpeg, png (lossless) or raw")
         .choices({"jpeg", "png", "raw"});
@@ -43,11 +52,10 @@ class McapRecorder : public Node {
   }
 
   void start(const Params&) override {
-    topics_ = parse_topics(topics_text_);
     images_.format = parse_image_format(image_format_);
     McapWriterOptions o;
     o.flush_each_message = flush_;
-    channel_.fill(-1);
+    channel_.assign(in_.size(), -1);
     const std::filesystem::path path = path_;
     std::error_code ec;  // a folder that cannot be made is reported by the writer's open
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
@@ -55,7 +63,7 @@ class McapRecorder : public Node {
   }
 
   void process(Context& ctx) override {
-    for (int i = 0; i < kInputs; ++i) {
+    for (int i = 0; i < static_cast<int>(in_.size()); ++i) {
       const Packet& pkt = ctx.packet(in_[i]);
       if (pkt.empty()) continue;
       if (pkt.stamp_ns < 0)
@@ -85,6 +93,7 @@ class McapRecorder : public Node {
  private:
   static std::vector<std::string> parse_topics(const std::string& list) {
     std::vector<std::string> out;
+    if (list.find_first_not_of(" \t") == std::string::npos) return out;  // none listed
     std::stringstream ss(list);
     std::string item;
     std::set<std::string> seen;
@@ -97,10 +106,6 @@ class McapRecorder : public Node {
                                     "' is named twice; give each input its own topic");
       out.push_back(item);
     }
-    if (out.size() > kInputs)
-      throw std::invalid_argument("param 'topics' names " + std::to_string(out.size()) +
-                                  " topics; the recorder has " + std::to_string(kInputs) +
-                                  " inputs (use a second recorder)");
     return out;
   }
 
@@ -118,8 +123,8 @@ class McapRecorder : public Node {
     channel_[i] = writer_->add_channel(schema, topic(i), e.message_encoding, meta);
   }
 
-  std::array<Input<Any>, kInputs> in_;
-  std::array<int, kInputs> channel_{};
+  std::vector<Input<Any>> in_;
+  std::vector<int> channel_;
   std::string path_, topics_text_, image_format_;
   bool flush_ = true;
   std::vector<std::string> topics_;
