@@ -19,8 +19,9 @@ class OverlayVideoWriter : public Node {
     image_ = s.input<Image>("image", "frame (bgr8 or mono8)");
     target_ = s.input<Target>("target", "target of the same frame (synchronised by stamp)");
     window_ = s.input<Window>("window", "search window, drawn dashed-blue").latest().optional();
-    truth_ = s.input<Target>("truth", "ground truth (drawn white when its stamp matches)")
-                 .latest().optional();
+    truth_ = s.input<GroundTruth>("truth", "ground truth (drawn white when its stamp matches)")
+                 .latest()
+                 .optional();
     s.param("path", &path_, "", "output video (.avi: MJPG, .mp4: mp4v, or `fourcc`)").required();
     s.param("fps", &fps_, 30.0, "frame rate written in the file").range(0.1, 1000);
     s.param("fourcc", &fourcc_text_, "",
@@ -72,10 +73,8 @@ class OverlayVideoWriter : public Node {
   void draw(cv::Mat& f, const Target& t, Context& ctx) const {
     if (auto w = ctx.get(window_); w && !w->full_frame)
       cv::rectangle(f, w->box, {255, 128, 0}, 1, cv::LINE_4);
-    const Target* truth = t.has_truth ? &t : nullptr;
-    if (auto g = ctx.get(truth_); g && g->has_truth && ctx.packet(truth_).stamp_ns == ctx.stamp_ns())
-      truth = g.get();
-    if (truth) cv::rectangle(f, truth->truth, {255, 255, 255}, 1);
+    if (auto g = ctx.get(truth_); g && g->present && ctx.packet(truth_).stamp_ns == ctx.stamp_ns())
+      cv::rectangle(f, g->box, {255, 255, 255}, 1);
     if (t.present) {
       const cv::Scalar colour = t.confidence > 0 ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 160, 255);
       cv::rectangle(f, t.box, colour, 2);
@@ -90,7 +89,7 @@ class OverlayVideoWriter : public Node {
   Input<Image> image_;
   Input<Target> target_;
   Input<Window> window_;
-  Input<Target> truth_;
+  Input<GroundTruth> truth_;
   std::string path_, fourcc_text_;
   double fps_ = 30;
   int fourcc_ = 0;

@@ -1,5 +1,5 @@
 // target_csv_writer: one CSV row per Target (detector or filter output), for plots and
-// evaluation outside tether.
+// evaluation outside tether; the truth columns come from the optional `truth` input.
 #include <tether/plugin.hpp>
 #include <tether/types.hpp>
 
@@ -15,6 +15,10 @@ class TargetCsvWriter : public Node {
   void declare(Spec& s) override {
     s.doc("Writes each Target as a CSV row: frame, stamp, present, centre, area, box, truth.");
     in_ = s.input<Target>("target", "target to record");
+    truth_ = s.input<GroundTruth>("truth", "ground truth: the truth columns of the row whose "
+                                           "stamp it has (else 0)")
+                 .latest()
+                 .optional();
     s.param("path", &path_, "", "CSV file").required();
   }
 
@@ -28,13 +32,16 @@ class TargetCsvWriter : public Node {
 
   void process(Context& ctx) override {
     auto t = ctx.get(in_);
+    // The truth of this frame: the newest one, when its stamp is the target's.
+    GroundTruth g;
+    if (auto truth = ctx.get(truth_); truth && ctx.packet(truth_).stamp_ns == ctx.stamp_ns())
+      g = *truth;
     char row[512];
     std::snprintf(row, sizeof row,
                   "%lld,%.6f,%d,%.3f,%.3f,%.1f,%.3f,%.3f,%.3f,%.3f,%.4f,%d,%.3f,%.3f,%.3f,%.3f\n",
                   ++frame_, ctx.stamp_ns() * 1e-9, t->present ? 1 : 0, t->center.x, t->center.y,
                   t->area, t->box.x, t->box.y, t->box.width, t->box.height, t->confidence,
-                  t->has_truth ? 1 : 0, t->truth.x, t->truth.y, t->truth.width,
-                  t->truth.height);
+                  g.present ? 1 : 0, g.box.x, g.box.y, g.box.width, g.box.height);
     out_ << row;
     if (!out_) throw std::runtime_error("write to target CSV '" + path_ + "' failed (disk full?)");
   }
@@ -43,6 +50,7 @@ class TargetCsvWriter : public Node {
 
  private:
   Input<Target> in_;
+  Input<GroundTruth> truth_;
   std::string path_;
   std::ofstream out_;
   long long frame_ = 0;

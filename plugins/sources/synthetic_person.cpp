@@ -13,7 +13,8 @@ class SyntheticPerson : public tether::Node {
   void declare(tether::Spec& s) override {
     s.doc("Generated frames of a walking person with ground truth (no camera needed).");
     image_ = s.output<tether::Image>("image", "BGR frame");
-    truth_ = s.output<tether::Target>("truth", "true face centre, face area and person box");
+    truth_ = s.output<tether::GroundTruth>("truth", "true person box, face centre and face "
+                                                    "area of each frame (same stamp)");
     s.param("width", &w_, 320, "frame width").range(64, 4096);
     s.param("height", &h_, 240, "frame height").range(48, 4096);
     s.param("frames", &frames_, 300, "frames before the end of stream (0: endless)").min(0);
@@ -74,15 +75,13 @@ class SyntheticPerson : public tether::Node {
     img.camera.cy = h_ / 2.0;
     img.camera.frame_id = "synthetic";
 
-    tether::Target truth;
+    tether::GroundTruth truth;
     truth.present = true;
     truth.center = {cx, face_cy};
     truth.area = CV_PI * face_r * face_r * 1.3;
     cv::Rect2d face(cx - face_r, face_cy - 1.3 * face_r, 2 * face_r, 2.6 * face_r);
     truth.box = face | shirt;
-    truth.truth = truth.box;
-    truth.has_truth = true;
-    truth.confidence = 1;
+    truth.frame = static_cast<int>(k_ + 1);
     ctx.send(image_, std::move(img));
     ctx.send(truth_, truth);
     ++k_;
@@ -104,7 +103,7 @@ class SyntheticPerson : public tether::Node {
   }
 
   tether::Output<tether::Image> image_;
-  tether::Output<tether::Target> truth_;
+  tether::Output<tether::GroundTruth> truth_;
   int w_ = 320, h_ = 240;
   int64_t frames_ = 0, seed_ = 1, period_ns_ = 0, k_ = 0, t0_ = 0;
   double fps_ = 15;

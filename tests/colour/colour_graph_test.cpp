@@ -15,7 +15,8 @@ using namespace tether;
 namespace {
 
 struct Record {
-  std::vector<Target> targets, truths;
+  std::vector<Target> targets;
+  std::vector<GroundTruth> truths;
 };
 Record& rec() {
   static Record r;
@@ -26,14 +27,14 @@ class RecordTargetTruth : public Node {
  public:
   void declare(Spec& s) override {
     target_ = s.input<Target>("target", "tracked target");
-    truth_ = s.input<Target>("truth", "ground truth").optional();
+    truth_ = s.input<GroundTruth>("truth", "ground truth").optional();
   }
   void process(Context& ctx) override {
     rec().targets.push_back(*ctx.get(target_));
     if (auto t = ctx.get(truth_)) rec().truths.push_back(*t);
   }
   Input<Target> target_;
-  Input<Target> truth_;
+  Input<GroundTruth> truth_;
 };
 
 class GreyImages : public Node {
@@ -95,7 +96,7 @@ TEST(ColourGraph, TracksThePedestrianOfCrossingWithTheKalmanWindow) {
   int near = 0, present = 0;
   for (size_t i = 0; i < 120; ++i) {
     const Target& t = rec().targets[i];
-    const cv::Rect2d& b = rec().truths[i].truth;
+    const cv::Rect2d& b = rec().truths[i].box;
     if (!t.present) continue;
     ++present;
     near += cv::Rect2d(b.x - 10, b.y - 10, b.width + 20, b.height + 20).contains(t.center);

@@ -10,11 +10,35 @@
 #include <fstream>
 #include <opencv2/videoio.hpp>
 
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
+
 #include "graph_run.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using namespace tether;
+
+namespace {
+
+/// Keeps the true face centres of a GroundTruth stream, in frame order.
+std::vector<cv::Point2d>& truth_centres() {
+  static std::vector<cv::Point2d> c;
+  return c;
+}
+
+class TruthCentres : public Node {
+ public:
+  void declare(Spec& s) override { in_ = s.input<GroundTruth>("truth", "ground truth"); }
+  void process(Context& ctx) override { truth_centres().push_back(ctx.get(in_)->center); }
+
+ private:
+  Input<GroundTruth> in_;
+};
+
+}  // namespace
+
+TETHER_PLUGIN(TruthCentres, "test_truth_centres")
 
 namespace {
 
@@ -105,13 +129,14 @@ TEST(ColourGraphs, DemoGraphKeepsThePersonAsItComesNearer) {
                                "head_commands.path=" + (out / "head.csv").string(),
                                "base_commands.path=" + (out / "base.csv").string()})
     apply_override(g, s, d);
-  const std::string truth_csv = (out / "truth.csv").string();
-  g.add_node("truth", "target_csv_writer").params["path"] = tether::ConfigValue(truth_csv);
-  g.add_edge("frames.truth", "truth.target");
+  g.add_node("truth", "test_truth_centres");
+  g.add_edge("frames.truth", "truth.truth");
   ASSERT_TRUE(d.ok()) << d.format();
+  truth_centres().clear();
   const RunResult r = tether_test::run_deterministic(g);
   ASSERT_TRUE(r.ok) << r.error;
-  const auto kf = read_targets(out / "kf.csv"), truth = read_targets(out / "truth.csv");
+  const auto kf = read_targets(out / "kf.csv");
+  const auto& truth = truth_centres();
   ASSERT_EQ(kf.size(), 300u);
   ASSERT_EQ(truth.size(), 300u);
   int tracked = 0;
@@ -119,7 +144,7 @@ TEST(ColourGraphs, DemoGraphKeepsThePersonAsItComesNearer) {
   for (size_t i = 0; i < kf.size(); ++i) {
     if (!kf[i].present) continue;
     ++tracked;
-    error += std::hypot(kf[i].cx - truth[i].cx, kf[i].cy - truth[i].cy);
+    error += std::hypot(kf[i].cx - truth[i].x, kf[i].cy - truth[i].y);
   }
   EXPECT_GE(tracked, 295);
   ASSERT_GT(tracked, 0);

@@ -89,6 +89,15 @@ TEST(EvalCommand, ScoresTheColourGraphAndKcfOnCrossing) {
   // The graph's own recordings were redirected into --out.
   EXPECT_TRUE(fs::exists(out / "csv.csv"));
   EXPECT_TRUE(fs::exists(out / "overlay.avi"));
+  // eval feeds the sequence's ground truth to the graph's CSV: its truth columns are filled.
+  std::ifstream graph_csv(out / "csv.csv");
+  std::string header, first;
+  std::getline(graph_csv, header);
+  std::getline(graph_csv, first);
+  EXPECT_NE(header.find(",has_truth,truth_x,truth_y,truth_w,truth_h"), std::string::npos);
+  const std::string truth_columns = ",1,205.000,151.000,17.000,50.000";
+  ASSERT_GE(first.size(), truth_columns.size()) << first;
+  EXPECT_EQ(first.substr(first.size() - truth_columns.size()), truth_columns) << first;
 }
 
 TEST(EvalCommand, BadInputsExitWithCodeTwo) {
@@ -102,9 +111,8 @@ TEST(EvalCommand, BadInputsExitWithCodeTwo) {
 
   const fs::path g = tether_test::scratch_dir() / "eval_no_tracker.yaml";
   std::ofstream(g) << "nodes:\n  src: {plugin: otb_source, params: {path: x}}\n"
-                    << "  csv: {plugin: target_csv_writer, params: {path: "
-                    << tether_test::scratch_path("t.csv") << "}}\n"
-                    << "edges:\n  - src.truth -> csv.target\n";
+                    << "  sink: {plugin: null_sink}\n"
+                    << "edges:\n  - src.truth -> sink.in\n";
   const fs::path never = tether_test::scratch_dir() / "never";
   o = tether("eval --graph " + g.string() + " --sequence " + kCrossing + " --out " +
              never.string());

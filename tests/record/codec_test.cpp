@@ -11,6 +11,8 @@
 #include "record_test_nodes.hpp"
 #include "schemas.hpp"
 
+#include <set>
+
 using namespace tether::record;
 using nlohmann::json;
 
@@ -39,6 +41,44 @@ TEST(Schemas, CompressedImageIsFoxglovesOwnSchema) {
     const ChannelEncoding e = channel_encoding(type, {});
     EXPECT_EQ(json::parse(e.schema_text)["title"], e.schema_name) << type;
   }
+}
+
+// Ground truth is its own message: tether.GroundTruth holds it, tether.Target no longer does,
+// and the JSON written is what each schema requires.
+TEST(Schemas, GroundTruthHasItsOwnSchemaAndTargetLostItsTruth) {
+  EXPECT_TRUE(is_recordable("GroundTruth"));
+  EXPECT_EQ(channel_encoding("GroundTruth", {}).schema_name, "tether.GroundTruth");
+  const json truth_schema = json::parse(schema_text("tether.GroundTruth"));
+  const json target_schema = json::parse(schema_text("tether.Target"));
+  EXPECT_FALSE(target_schema["properties"].contains("truth"));
+  EXPECT_FALSE(target_schema["properties"].contains("has_truth"));
+  tether::GroundTruth g;
+  g.present = true;
+  g.box = {1, 2, 3, 4};
+  g.center = {2.5, 4};
+  g.area = 7;
+  g.frame = 12;
+  const json gj = to_json(g, 5);
+  const json tj = to_json(tether::Target{}, 5);
+  EXPECT_FALSE(tj.contains("truth"));
+  EXPECT_FALSE(tj.contains("has_truth"));
+  for (const auto& [schema, j] : {std::pair{truth_schema, gj}, std::pair{target_schema, tj}}) {
+    std::set<std::string> required, written, declared;
+    for (const auto& k : schema["required"]) required.insert(k.get<std::string>());
+    for (const auto& [k, v] : schema["properties"].items()) declared.insert(k);
+    for (const auto& [k, v] : j.items()) written.insert(k);
+    EXPECT_EQ(written, required) << schema["title"];
+    EXPECT_EQ(written, declared) << schema["title"];
+  }
+  EXPECT_TRUE(rtest::same(ground_truth_from_json(gj), g));
+  const tether::Packet p = decode_packet("GroundTruth", gj.dump(), 5);
+  ASSERT_TRUE(p.is<tether::GroundTruth>());
+  EXPECT_EQ(p.as<tether::GroundTruth>()->frame, 12);
+  // A Target of a log written while it carried the truth still reads.
+  json old = tj;
+  old["truth"] = {{"x", 1}, {"y", 2}, {"width", 3}, {"height", 4}};
+  old["has_truth"] = true;
+  EXPECT_NO_THROW(target_from_json(old));
 }
 
 TEST(MessageCodec, EveryTypeRoundTripsBitExactThroughJsonText) {

@@ -71,7 +71,8 @@ void record(const std::string& path, const std::string& format, int frames) {
   std::string yaml =
       "nodes:\n  src: {plugin: rt_script_source}\n  rec: {plugin: mcap_recorder, params: {path: '" +
       path + "', image_format: " + format +
-      ", topics: '/camera,/depth,/target,/window,/estimate,/velocity,/pantilt,/odometry'}}\nedges:\n";
+      ", topics: '/camera,/depth,/target,/window,/estimate,/velocity,/pantilt,/odometry,"
+      "/truth'}}\nedges:\n";
   for (int p = 0; p < rtest::kPorts; ++p)
     yaml += std::string("  - src.") + rtest::port_name(p) + " -> rec.in" + std::to_string(p) + "\n";
   std::string err;

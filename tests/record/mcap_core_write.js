@@ -24,7 +24,6 @@ async function main() {
       timestamp: { sec: Number(t / 1_000_000_000n), nsec: Number(t % 1_000_000_000n) },
       present: i % 7 !== 3, center: { x: 100 + i * 0.5, y: 80 - i / 3 }, area: 400,
       box: { x: 90 + i * 0.5, y: 70, width: 20, height: 60 }, confidence: 0.9, depth_m: 0, id: 1,
-      truth: { x: 0, y: 0, width: 0, height: 0 }, has_truth: false,
     };
     await writer.addMessage({
       channelId, sequence: i, logTime: t, publishTime: t,

@@ -88,9 +88,15 @@ std::vector<Scripted> make_script(int frames, int64_t t0_ns, int64_t dt_ns) {
     tg.confidence = 1.0 / (i + 3);
     tg.depth_m = i == 2 ? nan : i == 4 ? -0.0 : 2.5 + i * 0.1;
     tg.id = i % 2;
-    tg.truth = b;
-    tg.has_truth = true;
     s.push_back(scripted(t, kTarget, tg));
+
+    tether::GroundTruth gt;
+    gt.present = i % 5 != 4;
+    if (gt.present) gt.box = b;
+    gt.center = {b.x + b.width / 2, i == 3 ? nan : b.y + b.height / 2};
+    gt.area = i == 1 ? -0.0 : b.width * b.height / 7.0;
+    gt.frame = i + 1;
+    s.push_back(scripted(t, kTruth, gt));
 
     tether::Window w;
     w.box = {b.x - 10.25, b.y - 1e-300, b.width + 20, b.height * M_PI};

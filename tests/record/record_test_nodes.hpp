@@ -14,10 +14,12 @@
 namespace rtest {
 
 /// Output index of each type on `rt_script_source` and input index on `rt_collect`.
-enum Port { kImage, kDepth, kTarget, kWindow, kEstimate, kVelocity, kPanTilt, kOdometry, kPorts };
+enum Port {
+  kImage, kDepth, kTarget, kWindow, kEstimate, kVelocity, kPanTilt, kOdometry, kTruth, kPorts
+};
 inline const char* port_name(int p) {
-  static const char* names[] = {"image",    "depth",   "target",  "window",
-                                "estimate", "velocity", "pantilt", "odometry"};
+  static const char* names[] = {"image",    "depth",    "target",  "window",  "estimate",
+                                "velocity", "pantilt",  "odometry", "truth"};
   return names[p];
 }
 
@@ -65,6 +67,7 @@ class ScriptSource : public tether::Node {
     velocity_ = s.output<tether::VelocityCommand>("velocity", "");
     pantilt_ = s.output<tether::PanTiltCommand>("pantilt", "");
     odometry_ = s.output<tether::OdometryPose>("odometry", "");
+    truth_ = s.output<tether::GroundTruth>("truth", "");
   }
   void start(const tether::Params&) override { next_ = 0; }
   void process(tether::Context& ctx) override {
@@ -85,6 +88,7 @@ class ScriptSource : public tether::Node {
         case kVelocity: ctx.send(velocity_, p.as<tether::VelocityCommand>()); break;
         case kPanTilt: ctx.send(pantilt_, p.as<tether::PanTiltCommand>()); break;
         case kOdometry: ctx.send(odometry_, p.as<tether::OdometryPose>()); break;
+        case kTruth: ctx.send(truth_, p.as<tether::GroundTruth>()); break;
         default: break;
       }
     }
@@ -99,6 +103,7 @@ class ScriptSource : public tether::Node {
   tether::Output<tether::VelocityCommand> velocity_;
   tether::Output<tether::PanTiltCommand> pantilt_;
   tether::Output<tether::OdometryPose> odometry_;
+  tether::Output<tether::GroundTruth> truth_;
   size_t next_ = 0;
 };
 
@@ -114,6 +119,7 @@ class Collect : public tether::Node {
     in_[kVelocity] = add<tether::VelocityCommand>(s, kVelocity);
     in_[kPanTilt] = add<tether::PanTiltCommand>(s, kPanTilt);
     in_[kOdometry] = add<tether::OdometryPose>(s, kOdometry);
+    in_[kTruth] = add<tether::GroundTruth>(s, kTruth);
     s.sync(tether::SyncPolicy::Any);
   }
   void process(tether::Context& ctx) override {
@@ -159,8 +165,11 @@ inline bool same(const tether::DepthImage& a, const tether::DepthImage& b) {
 inline bool same(const tether::Target& a, const tether::Target& b) {
   return a.present == b.present && same(a.center.x, b.center.x) && same(a.center.y, b.center.y) &&
          same(a.area, b.area) && same(a.box, b.box) && same(a.confidence, b.confidence) &&
-         same(a.depth_m, b.depth_m) && a.id == b.id && same(a.truth, b.truth) &&
-         a.has_truth == b.has_truth;
+         same(a.depth_m, b.depth_m) && a.id == b.id;
+}
+inline bool same(const tether::GroundTruth& a, const tether::GroundTruth& b) {
+  return a.present == b.present && same(a.box, b.box) && same(a.center.x, b.center.x) &&
+         same(a.center.y, b.center.y) && same(a.area, b.area) && a.frame == b.frame;
 }
 inline bool same(const tether::Window& a, const tether::Window& b) {
   return same(a.box, b.box) && a.full_frame == b.full_frame;
@@ -190,6 +199,8 @@ inline bool same_packet(const tether::Packet& a, const tether::Packet& b) {
   if (a.is<tether::Image>()) return same(*a.as<tether::Image>(), *b.as<tether::Image>());
   if (a.is<tether::DepthImage>()) return same(*a.as<tether::DepthImage>(), *b.as<tether::DepthImage>());
   if (a.is<tether::Target>()) return same(*a.as<tether::Target>(), *b.as<tether::Target>());
+  if (a.is<tether::GroundTruth>())
+    return same(*a.as<tether::GroundTruth>(), *b.as<tether::GroundTruth>());
   if (a.is<tether::Window>()) return same(*a.as<tether::Window>(), *b.as<tether::Window>());
   if (a.is<tether::StateEstimate>()) return same(*a.as<tether::StateEstimate>(), *b.as<tether::StateEstimate>());
   if (a.is<tether::VelocityCommand>()) return same(*a.as<tether::VelocityCommand>(), *b.as<tether::VelocityCommand>());
@@ -199,7 +210,8 @@ inline bool same_packet(const tether::Packet& a, const tether::Packet& b) {
 }
 
 /// A script from real data: `frames` OTB Crossing frames (bgr8 PNG-exact, every other one
-/// also as mono8 and rgb8), Middlebury depth, OTB truth boxes as Targets, and doubles chosen to
+/// also as mono8 and rgb8), Middlebury depth, OTB truth boxes as Targets and as GroundTruth, and
+/// doubles chosen to
 /// break a lossy writer (-0, subnormals, NaN, infinities, 1/3).
 std::vector<Scripted> make_script(int frames, int64_t t0_ns = 1'000'000'000,
                                   int64_t dt_ns = 33'333'333);

@@ -12,7 +12,8 @@ using namespace tether::record;
 
 namespace {
 
-const char* kTopics = "/camera,/depth,/target,/window,/estimate,/velocity,/pantilt,/odometry";
+const char* kTopics =
+    "/camera,/depth,/target,/window,/estimate,/velocity,/pantilt,/odometry,/truth";
 
 std::string recorder_graph(const std::string& path, const std::string& format) {
   std::string y = "nodes:\n  src: {plugin: rt_script_source}\n  rec: {plugin: mcap_recorder, params: {path: '" +

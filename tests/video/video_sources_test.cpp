@@ -23,7 +23,7 @@ namespace {
 struct Seen {
   std::vector<int64_t> stamps;
   std::vector<cv::Size> sizes;
-  std::vector<Target> truths;
+  std::vector<GroundTruth> truths;
 };
 Seen& seen() {
   static Seen s;
@@ -44,14 +44,14 @@ class RecordTruth : public Node {
  public:
   void declare(Spec& s) override {
     img_ = s.input<Image>("image", "frames");
-    truth_ = s.input<Target>("truth", "ground truth");
+    truth_ = s.input<GroundTruth>("truth", "ground truth");
   }
   void process(Context& ctx) override {
     seen().sizes.push_back(ctx.get(img_)->pixels.size());
     seen().truths.push_back(*ctx.get(truth_));
   }
   Input<Image> img_;
-  Input<Target> truth_;
+  Input<GroundTruth> truth_;
 };
 
 }  // namespace
@@ -151,11 +151,12 @@ TEST(OtbSource, EmitsEveryFrameWithItsGroundTruth) {
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(seen().truths.size(), 120u);
   EXPECT_EQ(seen().sizes[0], cv::Size(360, 240));
-  const Target& t0 = seen().truths[0];
-  EXPECT_TRUE(t0.has_truth);
-  EXPECT_EQ(t0.truth, cv::Rect2d(205, 151, 17, 50));
-  EXPECT_EQ(t0.id, 1);
+  const GroundTruth& t0 = seen().truths[0];
+  EXPECT_TRUE(t0.present);
+  EXPECT_EQ(t0.box, cv::Rect2d(205, 151, 17, 50));
+  EXPECT_EQ(t0.frame, 1);
   EXPECT_DOUBLE_EQ(t0.center.x, 205 + 8.5);
+  EXPECT_DOUBLE_EQ(t0.center.y, 151 + 25);
 }
 
 TEST(OtbSource, FirstFrameAndMaxFrames) {
@@ -163,8 +164,8 @@ TEST(OtbSource, FirstFrameAndMaxFrames) {
   const RunResult r = run(g);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(seen().truths.size(), 4u);
-  EXPECT_EQ(seen().truths[0].id, 3);
-  EXPECT_EQ(seen().truths[0].truth, cv::Rect2d(201, 150, 18, 49));
+  EXPECT_EQ(seen().truths[0].frame, 3);
+  EXPECT_EQ(seen().truths[0].box, cv::Rect2d(201, 150, 18, 49));
 }
 
 TEST(OtbSource, UnreadableImageFailsNamingTheFile) {

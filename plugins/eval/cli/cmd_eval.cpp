@@ -120,7 +120,7 @@ Run run_graph(const Args& a, const video::OtbSequence& seq, size_t frames) {
   const tether::ConfigValue box(std::vector<double>{b.x, b.y, b.width, b.height});
   std::set<std::string> sinks{"overlay_video_writer", "target_csv_writer", "command_log",
                               "otb_source"};
-  std::vector<std::string> overlays;
+  std::vector<std::string> truth_sinks;  // sinks that show or write truth, not yet fed it
   for (auto& n : g.nodes) {
     if (declares(n.plugin, "init_box")) {
       n.params["init_box"] = box;
@@ -129,17 +129,18 @@ Run run_graph(const Args& a, const video::OtbSequence& seq, size_t frames) {
     // Recordings of the graph go to the output folder, not where the graph file says.
     if (n.plugin == "overlay_video_writer")
       n.params["path"] = tether::ConfigValue((fs::path(a.out) / (n.name + ".avi")).string());
-    if (n.plugin == "overlay_video_writer" &&
+    else if (n.plugin == "target_csv_writer" || n.plugin == "command_log")
+      n.params["path"] = tether::ConfigValue((fs::path(a.out) / (n.name + ".csv")).string());
+    // The ground truth goes on the overlays and into the CSVs' truth columns too.
+    if ((n.plugin == "overlay_video_writer" || n.plugin == "target_csv_writer") &&
         std::none_of(g.edges.begin(), g.edges.end(), [&](const EdgeDesc& e) {
           return e.to_node == n.name && e.to_port == "truth";
         }))
-      overlays.push_back(n.name);  // show the ground truth on the overlay too
-    else if (n.plugin == "target_csv_writer" || n.plugin == "command_log")
-      n.params["path"] = tether::ConfigValue((fs::path(a.out) / (n.name + ".csv")).string());
+      truth_sinks.push_back(n.name);
   }
 
   const std::string source_name = source->name;  // add_edge may move the nodes
-  for (const auto& o : overlays) g.add_edge(source_name + ".truth", o + ".truth");
+  for (const auto& o : truth_sinks) g.add_edge(source_name + ".truth", o + ".truth");
 
   const std::string output = a.output.empty() ? default_output(g) : a.output;
   if (output.empty())

@@ -122,8 +122,6 @@ class KalmanCvNode : public Node {
     }
 
     Target out;
-    out.truth = z->truth;
-    out.has_truth = z->has_truth;
     out.id = z->id;
     out.depth_m = used ? z->depth_m : 0;
     Window w;

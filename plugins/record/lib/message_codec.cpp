@@ -92,9 +92,7 @@ json to_json(const Target& m, int64_t stamp_ns) {
           {"box", rect_json(m.box)},
           {"confidence", num(m.confidence)},
           {"depth_m", num(m.depth_m)},
-          {"id", m.id},
-          {"truth", rect_json(m.truth)},
-          {"has_truth", m.has_truth}};
+          {"id", m.id}};
 }
 
 Target target_from_json(const json& j) {
@@ -107,8 +105,26 @@ Target target_from_json(const json& j) {
   m.confidence = get_num(j, "confidence");
   m.depth_m = get_num(j, "depth_m");
   m.id = static_cast<int>(get_int(j, "id"));
-  m.truth = rect_from(j, "truth");
-  m.has_truth = get_bool(j, "has_truth");
+  return m;
+}
+
+json to_json(const GroundTruth& m, int64_t stamp_ns) {
+  return {{"timestamp", time_to_json(stamp_ns)},
+          {"present", m.present},
+          {"box", rect_json(m.box)},
+          {"center", {{"x", num(m.center.x)}, {"y", num(m.center.y)}}},
+          {"area", num(m.area)},
+          {"frame", m.frame}};
+}
+
+GroundTruth ground_truth_from_json(const json& j) {
+  GroundTruth m;
+  m.present = get_bool(j, "present");
+  m.box = rect_from(j, "box");
+  const json& c = field(j, "center");
+  m.center = {get_num(c, "x"), get_num(c, "y")};
+  m.area = get_num(j, "area");
+  m.frame = static_cast<int>(get_int(j, "frame"));
   return m;
 }
 

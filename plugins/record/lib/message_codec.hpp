@@ -22,6 +22,7 @@ nlohmann::json time_to_json(int64_t stamp_ns);
 int64_t time_from_json(const nlohmann::json& j);
 
 nlohmann::json to_json(const Target& m, int64_t stamp_ns);
+nlohmann::json to_json(const GroundTruth& m, int64_t stamp_ns);
 nlohmann::json to_json(const Window& m, int64_t stamp_ns);
 nlohmann::json to_json(const StateEstimate& m, int64_t stamp_ns);
 nlohmann::json to_json(const VelocityCommand& m, int64_t stamp_ns);
@@ -29,7 +30,10 @@ nlohmann::json to_json(const PanTiltCommand& m, int64_t stamp_ns);
 /// foxglove.Odometry; theta is also kept exactly in metadata (a quaternion does not round-trip).
 nlohmann::json to_json(const OdometryPose& m, int64_t stamp_ns);
 
+/// Logs written before GroundTruth had its own stream hold `truth` and `has_truth` in their
+/// Targets; they are read (and ignored) like any other extra field.
 Target target_from_json(const nlohmann::json& j);
+GroundTruth ground_truth_from_json(const nlohmann::json& j);
 Window window_from_json(const nlohmann::json& j);
 StateEstimate state_estimate_from_json(const nlohmann::json& j);
 VelocityCommand velocity_from_json(const nlohmann::json& j);

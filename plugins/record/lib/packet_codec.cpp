@@ -12,7 +12,7 @@ namespace tether::record {
 using nlohmann::json;
 
 std::vector<std::string> recordable_types() {
-  return {"Image",         "DepthImage",      "Target",         "Window",
+  return {"Image",         "DepthImage",     "Target",         "GroundTruth",  "Window",
           "StateEstimate", "VelocityCommand", "PanTiltCommand", "OdometryPose"};
 }
 
@@ -57,6 +57,8 @@ std::string encode_packet(const Packet& p, const ImageEncodeOptions& images) {
     j = depth_to_json(*p.as<DepthImage>(), t);
   else if (p.is<Target>())
     j = to_json(*p.as<Target>(), t);
+  else if (p.is<GroundTruth>())
+    j = to_json(*p.as<GroundTruth>(), t);
   else if (p.is<Window>())
     j = to_json(*p.as<Window>(), t);
   else if (p.is<StateEstimate>())
@@ -90,6 +92,7 @@ Packet decode_packet(const std::string& type, const std::string& data, int64_t s
   if (type == "Image") return packet(image_from_json(j), stamp_ns);
   if (type == "DepthImage") return packet(depth_from_json(j), stamp_ns);
   if (type == "Target") return packet(target_from_json(j), stamp_ns);
+  if (type == "GroundTruth") return packet(ground_truth_from_json(j), stamp_ns);
   if (type == "Window") return packet(window_from_json(j), stamp_ns);
   if (type == "StateEstimate") return packet(state_estimate_from_json(j), stamp_ns);
   if (type == "VelocityCommand") return packet(velocity_from_json(j), stamp_ns);

@@ -21,8 +21,8 @@ struct ChannelEncoding {
   std::string message_encoding = "json";
 };
 
-/// The types a recorder can write: Image, DepthImage, Target, Window, StateEstimate,
-/// VelocityCommand, PanTiltCommand, OdometryPose.
+/// The types a recorder can write: Image, DepthImage, Target, GroundTruth, Window,
+/// StateEstimate, VelocityCommand, PanTiltCommand, OdometryPose.
 std::vector<std::string> recordable_types();
 bool is_recordable(const std::string& type);
 

@@ -26,6 +26,7 @@ class McapPlayer : public Node {
     image_ = s.output<Image>("image", "frames (foxglove.CompressedImage or RawImage)");
     depth_ = s.output<DepthImage>("depth", "depth images (foxglove.RawImage 32FC1)");
     target_ = s.output<Target>("target", "targets (tether.Target)");
+    truth_ = s.output<GroundTruth>("truth", "ground truth (tether.GroundTruth)");
     window_ = s.output<Window>("window", "search windows (tether.Window)");
     estimate_ = s.output<StateEstimate>("estimate", "filter states (tether.StateEstimate)");
     velocity_ = s.output<VelocityCommand>("velocity", "base commands (tether.VelocityCommand)");
@@ -104,7 +105,7 @@ class McapPlayer : public Node {
     const char* name;
     const char* type;
   };
-  static constexpr size_t kPorts = 8;
+  static constexpr size_t kPorts = 9;
   static const std::array<Port, kPorts>& ports() {
     static const std::array<Port, kPorts> p = {{{"image", "Image"},
                                                 {"depth", "DepthImage"},
@@ -113,7 +114,8 @@ class McapPlayer : public Node {
                                                 {"estimate", "StateEstimate"},
                                                 {"velocity", "VelocityCommand"},
                                                 {"pantilt", "PanTiltCommand"},
-                                                {"odometry", "OdometryPose"}}};
+                                                {"odometry", "OdometryPose"},
+                                                {"truth", "GroundTruth"}}};
     return p;
   }
   struct Item {
@@ -175,6 +177,7 @@ class McapPlayer : public Node {
       case 5: ctx.send(velocity_, pkt.as<VelocityCommand>()); break;
       case 6: ctx.send(pantilt_, pkt.as<PanTiltCommand>()); break;
       case 7: ctx.send(odometry_, pkt.as<OdometryPose>()); break;
+      case 8: ctx.send(truth_, pkt.as<GroundTruth>()); break;
       default: break;
     }
   }
@@ -187,6 +190,7 @@ class McapPlayer : public Node {
   Output<VelocityCommand> velocity_;
   Output<PanTiltCommand> pantilt_;
   Output<OdometryPose> odometry_;
+  Output<GroundTruth> truth_;
 
   std::string path_;
   std::array<std::string, kPorts> chosen_;  ///< the `<port>_topic` params

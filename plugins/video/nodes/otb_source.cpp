@@ -12,7 +12,8 @@ class OtbSource : public Node {
   void declare(Spec& s) override {
     s.doc("OTB image sequence (img/%04d.jpg + groundtruth_rect.txt): frames and ground truth.");
     image_ = s.output<Image>("image", "frame (bgr8)");
-    truth_ = s.output<Target>("truth", "ground truth of the frame: has_truth, truth (x,y,w,h)");
+    truth_ = s.output<GroundTruth>("truth", "ground truth of the frame (same stamp): present, "
+                                            "box (x,y,w,h), its centre, frame number");
     s.param("path", &path_, "", "sequence folder").required();
     s.param("fps", &fps_, 30.0, "frame rate for stamps and pacing").range(0.1, 1000);
     s.param("realtime", &realtime_, false, "pace frames to `fps`; false: as fast as possible");
@@ -44,15 +45,12 @@ class OtbSource : public Node {
     img.camera.width = img.pixels.cols;
     img.camera.height = img.pixels.rows;
     img.camera.frame_id = seq_.frames[next_];
-    Target t;
-    t.id = static_cast<int>(next_ + 1);
-    t.has_truth = seq_.has_truth(next_);
-    if (t.has_truth) {
-      t.truth = seq_.truth[next_];
-      t.present = true;
-      t.box = t.truth;
-      t.center = {t.truth.x + t.truth.width / 2, t.truth.y + t.truth.height / 2};
-      t.confidence = 1;
+    GroundTruth t;
+    t.frame = static_cast<int>(next_ + 1);
+    t.present = seq_.has_truth(next_);
+    if (t.present) {
+      t.box = seq_.truth[next_];
+      t.center = {t.box.x + t.box.width / 2, t.box.y + t.box.height / 2};
     }
     ctx.set_stamp(sent_ * period_ns_);
     ++next_;
@@ -63,7 +61,7 @@ class OtbSource : public Node {
 
  private:
   Output<Image> image_;
-  Output<Target> truth_;
+  Output<GroundTruth> truth_;
   OtbSequence seq_;
   std::string path_;
   double fps_ = 30;

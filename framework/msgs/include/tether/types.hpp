@@ -54,8 +54,17 @@ struct Target {
   double confidence = 0;
   double depth_m = 0;  ///< 0 when unknown
   int id = 0;
-  cv::Rect2d truth;  ///< ground-truth box, when the source knows it (evaluation)
-  bool has_truth = false;
+};
+
+/// Where the followed person really is in a frame, for evaluation: from a labelled sequence
+/// (otb_source) or a generator (synthetic_person), on its own stream with the stamp of the
+/// frame it describes. Tracking messages never carry it.
+struct GroundTruth {
+  bool present = false;  ///< the frame has a ground-truth box
+  cv::Rect2d box;        ///< the whole person (OTB: the labelled box), px
+  cv::Point2d center;    ///< true face centre (generated frames) or the box centre, px
+  double area = 0;       ///< true face area, px^2; 0 when unknown
+  int frame = 0;         ///< 1-based frame number in the sequence; 0 when unknown
 };
 
 /// A filter's state x with covariance P; `labels` names the components.
@@ -92,6 +101,7 @@ TETHER_MESSAGE_TYPE(tether::StereoPair, "StereoPair")
 TETHER_MESSAGE_TYPE(tether::DepthImage, "DepthImage")
 TETHER_MESSAGE_TYPE(tether::Window, "Window")
 TETHER_MESSAGE_TYPE(tether::Target, "Target")
+TETHER_MESSAGE_TYPE(tether::GroundTruth, "GroundTruth")
 TETHER_MESSAGE_TYPE(tether::StateEstimate, "StateEstimate")
 TETHER_MESSAGE_TYPE(tether::VelocityCommand, "VelocityCommand")
 TETHER_MESSAGE_TYPE(tether::PanTiltCommand, "PanTiltCommand")
