@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
-.PHONY: all deps configure build demo test bench clean install
+.PHONY: all deps configure build demo test check-sanitizers bench clean install
 
 all: build
 
@@ -24,6 +24,10 @@ demo: build
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
+
+# ASan+UBSan over the whole suite, TSan over the multi-threaded tests (build-asan, build-tsan).
+check-sanitizers: deps
+	JOBS=$(JOBS) scripts/check-sanitizers.sh all
 
 bench: build
 	bench/chain_vs_gstreamer.sh $(BUILD_DIR)
