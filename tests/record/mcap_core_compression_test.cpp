@@ -13,6 +13,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "shell.hpp"
 #include "base64.hpp"
 #include "mcap_reader.hpp"
 #include "test_files.hpp"
@@ -26,20 +27,8 @@ const std::string kNpmDir = std::string(TETHER_BINARY_DIR) + "/record-npm-compre
 const std::string kScript =
     std::string(TETHER_SOURCE_DIR) + "/tests/record/mcap_core_write_compressed.js";
 
-struct Shell {
-  int status;
-  std::string out;
-};
-Shell sh(const std::string& cmd) {
-  Shell r{-1, ""};
-  std::unique_ptr<FILE, int (*)(FILE*)> p(::popen((cmd + " 2>&1").c_str(), "r"), ::pclose);
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p.get())) > 0) r.out.append(buf.data(), n);
-  r.status = ::pclose(p.release());
-  return r;
-}
+using tether_test::Shell;
+using tether_test::sh;
 
 // Empty when the packages are ready, else why they are not.
 std::string ensure_packages() {
