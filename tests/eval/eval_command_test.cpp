@@ -1,5 +1,6 @@
-// `tether eval` end to end on the OTB Crossing sequence, with the KCF baseline, and its
-// refusals of bad input.
+// `tether eval` end to end: OPE on the OTB Crossing sequence with the KCF and CSRT baselines
+// (today's output shape), TRE over a data set of two generated sequences, SRE on one, a ground
+// truth shorter than the images, and its refusals of bad input.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -7,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "scratch.hpp"
@@ -49,7 +52,15 @@ TEST(EvalCommand, ScoresTheColourGraphAndKcfOnCrossing) {
   ASSERT_EQ(o.status, 0) << o.out;
   EXPECT_NE(o.out.find("kcf: frame 120/120"), std::string::npos) << "progress on stderr";
 
-  const auto j = nlohmann::json::parse(o.last_line);
+  const auto j = nlohmann::ordered_json::parse(o.last_line);
+  // One sequence with OPE keeps the shape other tools read, key for key.
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"sequence", "results"}));
+  keys.clear();
+  for (const auto& [k, v] : j["results"][0].items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"tracker", "precision_20", "precision_50",
+                                            "success_auc", "fps", "frames_lost"}));
   EXPECT_EQ(j["sequence"], "Crossing");
   ASSERT_EQ(j["results"].size(), 3u);
   const auto& graph = j["results"][0];
@@ -80,22 +91,30 @@ TEST(EvalCommand, ScoresTheColourGraphAndKcfOnCrossing) {
   std::string line;
   int rows = 0;
   std::getline(csv, line);
-  EXPECT_EQ(line.rfind("frame,tracker,present,x,y,w,h", 0), 0u);
-  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(line, "frame,tracker,present,x,y,w,h,has_truth,truth_x,truth_y,truth_w,truth_h,"
+                  "center_error,iou");
+  std::vector<std::string> lines;
+  while (std::getline(csv, line)) lines.push_back(line);
+  rows = static_cast<int>(lines.size());
   EXPECT_EQ(rows, 360);
+  // Boxes are written back in OTB's 1-based convention: KCF's first box is the one it was
+  // given, groundtruth_rect.txt's first line exactly.
+  ASSERT_GT(rows, 120);
+  EXPECT_EQ(lines[120], "1,kcf,1,205,151,17,50,1,205,151,17,50,0,1");
   EXPECT_GT(fs::file_size(out / "precision.png"), 1000u);
   EXPECT_GT(fs::file_size(out / "success.png"), 1000u);
   EXPECT_TRUE(fs::exists(out / "results.json"));
   // The graph's own recordings were redirected into --out.
   EXPECT_TRUE(fs::exists(out / "csv.csv"));
   EXPECT_TRUE(fs::exists(out / "overlay.avi"));
-  // eval feeds the sequence's ground truth to the graph's CSV: its truth columns are filled.
+  // eval feeds the sequence's ground truth to the graph's CSV: its truth columns are filled,
+  // in the graph's 0-based pixels (the file's 205,151 less one).
   std::ifstream graph_csv(out / "csv.csv");
   std::string header, first;
   std::getline(graph_csv, header);
   std::getline(graph_csv, first);
   EXPECT_NE(header.find(",has_truth,truth_x,truth_y,truth_w,truth_h"), std::string::npos);
-  const std::string truth_columns = ",1,205.000,151.000,17.000,50.000";
+  const std::string truth_columns = ",1,204.000,150.000,17.000,50.000";
   ASSERT_GE(first.size(), truth_columns.size()) << first;
   EXPECT_EQ(first.substr(first.size() - truth_columns.size()), truth_columns) << first;
 }
@@ -123,4 +142,179 @@ TEST(EvalCommand, BadInputsExitWithCodeTwo) {
   o = tether("eval --graph " + kGraph + " --sequence " + kCrossing + " --out /proc/tether_eval");
   EXPECT_EQ(o.status, 2) << o.out;
   EXPECT_NE(o.out.find("/proc/tether_eval: cannot create folder"), std::string::npos) << o.out;
+}
+
+namespace {
+
+/// A generated OTB sequence: a person (skin-coloured face, red shirt) walking right over a
+/// cluttered background, `n` JPEG frames of 160x120, and the first `lines` boxes of it (all
+/// when 0) written in OTB's 1-based convention.
+fs::path make_sequence(const fs::path& dir, int n, int seed, int lines = 0) {
+  fs::create_directories(dir / "img");
+  cv::RNG rng(seed);
+  cv::Mat bg(120, 160, CV_8UC3, cv::Scalar(150, 155, 160));
+  for (int k = 0; k < 25; ++k) {
+    const cv::Rect r(rng.uniform(0, 150), rng.uniform(0, 110), rng.uniform(4, 30),
+                     rng.uniform(4, 30));
+    cv::rectangle(bg, r, cv::Scalar(rng.uniform(0, 255), rng.uniform(40, 255), rng.uniform(0, 90)),
+                  cv::FILLED);
+  }
+  std::ofstream gt(dir / "groundtruth_rect.txt");
+  for (int i = 0; i < n; ++i) {
+    cv::Mat img = bg.clone();
+    const int cx = 30 + (90 * i) / std::max(1, n - 1), top = 30 + (i % 6 < 3 ? 0 : 2);
+    cv::rectangle(img, cv::Rect(cx - 10, top + 16, 20, 34), cv::Scalar(40, 40, 200), cv::FILLED);
+    cv::ellipse(img, cv::Point(cx, top + 8), cv::Size(6, 8), 0, 0, 360, cv::Scalar(105, 140, 205),
+                cv::FILLED);
+    char file[32];
+    std::snprintf(file, sizeof file, "%04d.jpg", i + 1);
+    cv::imwrite((dir / "img" / file).string(), img);
+    // The person's box in 0-based pixels is (cx - 10, top, 20, 50): OTB writes it from 1.
+    if (lines == 0 || i < lines) gt << cx - 10 + 1 << ',' << top + 1 << ",20,50\n";
+  }
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+TEST(EvalCommand, TreOverADataSetOfTwoGeneratedSequences) {
+  const fs::path data = tether_test::scratch_dir() / "eval_dataset";
+  make_sequence(data / "walkA", 40, 1);
+  make_sequence(data / "walkB", 45, 2);
+  fs::create_directories(data / "notes");  // no img/: not a sequence
+  const fs::path out = tether_test::scratch_dir() / "eval_dataset_out";
+  const std::string args = "eval --graph " + kGraph + " --dataset " + data.string() +
+                           " --protocol tre --baseline medianflow --out ";
+  const Output o = tether(args + out.string() + " --jobs 2");
+  ASSERT_EQ(o.status, 0) << o.out;
+  // Progress names the sequence, the run and the frame.
+  EXPECT_NE(o.out.find("walkA tre run 20/20 (tre-from-0021) medianflow: frame 20/20"),
+            std::string::npos) << o.out;
+
+  const auto j = nlohmann::json::parse(o.last_line);
+  EXPECT_EQ(j["protocol"], "tre");
+  EXPECT_EQ(j["runs"], 40);
+  ASSERT_EQ(j["sequences"].size(), 2u);
+  EXPECT_EQ(j["sequences"][0]["sequence"], "walkA");
+  EXPECT_EQ(j["sequences"][1]["sequence"], "walkB");
+  for (const auto& s : j["sequences"]) {
+    EXPECT_EQ(s["runs"], 20);
+    ASSERT_EQ(s["results"].size(), 2u);
+    EXPECT_EQ(s["results"][0]["tracker"], "colour_track_video");
+    EXPECT_EQ(s["results"][1]["tracker"], "medianflow");
+  }
+  // walkA (40 frames): TRE starts at 1-based frames 1..10, 12..21 (E = 21: floor(1 + 21k/19),
+  // then 21), so its runs hold 20 * 40 - (45 + 135 + 20) = 600 frames.
+  EXPECT_EQ(j["sequences"][0]["results"][1]["frames"], 600);
+  EXPECT_EQ(j["sequences"][0]["results"][1]["frames_scored"], 600);
+  // MedianFlow and the colour graph (whose models are fitted from the initial box) follow the
+  // generated walker in every run: each run was initialised on its own start frame's box.
+  for (const auto& s : j["sequences"])
+    for (size_t t = 0; t < 2; ++t)
+      EXPECT_GT(s["results"][t]["precision_20"].get<double>(), 0.9) << s["sequence"] << " " << t;
+  // Overall: the mean over the two sequences, per tracker.
+  ASSERT_EQ(j["overall"].size(), 2u);
+  for (size_t t = 0; t < 2; ++t) {
+    const auto& all = j["overall"][t];
+    EXPECT_EQ(all["sequences"], 2);
+    EXPECT_EQ(all["runs"], 40);
+    for (const char* k : {"precision_20", "precision_50", "success_auc"}) {
+      const double a = j["sequences"][0]["results"][t][k], b = j["sequences"][1]["results"][t][k];
+      EXPECT_NEAR(all[k].get<double>(), (a + b) / 2, 1e-9) << k;
+    }
+  }
+
+  // Per-frame CSV: every run's frames, for both trackers, named by sequence and run.
+  std::ifstream csv(out / "per_frame.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "frame,tracker,present,x,y,w,h,has_truth,truth_x,truth_y,truth_w,truth_h,"
+                  "center_error,iou,sequence,run");
+  int rows = 0, from21 = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    from21 += line.find(",walkA,tre-from-0021") != std::string::npos;
+  }
+  const int walk_b = j["sequences"][1]["results"][1]["frames"];
+  EXPECT_EQ(rows, 2 * (600 + walk_b));
+  EXPECT_EQ(from21, 2 * 20);
+  // Overall plots at the top, each sequence's plots and the graph's recordings of its first
+  // run in its own folder.
+  for (const fs::path& p : {out / "precision.png", out / "success.png",
+                            out / "walkA" / "precision.png", out / "walkB" / "success.png",
+                            out / "walkA" / "overlay.avi", out / "walkB" / "csv.csv"})
+    EXPECT_TRUE(fs::exists(p)) << p;
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "results.json")), j);
+
+  // One worker makes the same runs: the scores do not depend on the threads.
+  const Output one = tether(args + (out.string() + "_1") + " --jobs 1");
+  ASSERT_EQ(one.status, 0) << one.out;
+  auto strip = [](nlohmann::json r) {
+    for (auto& s : r["sequences"])
+      for (auto& x : s["results"]) x.erase("fps");
+    for (auto& x : r["overall"]) x.erase("fps");
+    return r;
+  };
+  EXPECT_EQ(strip(nlohmann::json::parse(one.last_line)), strip(j));
+}
+
+TEST(EvalCommand, SreOnOneSequenceSaysProtocolAndRuns) {
+  const fs::path seq = make_sequence(tether_test::scratch_dir() / "eval_sre" / "walk", 20, 3);
+  const fs::path out = tether_test::scratch_dir() / "eval_sre_out";
+  const Output o = tether("eval --graph " + kGraph + " --sequence " + seq.string() +
+                          " --protocol sre --baseline kcf --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.out;
+  const auto j = nlohmann::ordered_json::parse(o.last_line);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"sequence", "protocol", "runs", "results"}));
+  EXPECT_EQ(j["protocol"], "sre");
+  EXPECT_EQ(j["runs"], 12);
+  EXPECT_EQ(j["results"][1]["runs"], 12);
+  EXPECT_EQ(j["results"][1]["frames"], 12 * 20);
+  // KCF's first box of the "left" run is the truth shifted by round(0.1 * 20) = 2 px, written
+  // 1-based: the first line of groundtruth_rect.txt is 21,31,20,50.
+  const std::string csv = slurp(out / "per_frame.csv");
+  EXPECT_NE(csv.find("\n1,kcf,1,19,31,20,50,1,21,31,20,50,"), std::string::npos) << csv.substr(0, 2000);
+  EXPECT_NE(csv.find(",walk,sre-scale_12\n"), std::string::npos);
+}
+
+TEST(EvalCommand, GroundTruthShorterThanTheImagesIsScoredWhereItExistsAndSaidSo) {
+  const fs::path seq =
+      make_sequence(tether_test::scratch_dir() / "eval_short" / "walk", 30, 4, 24);
+  const fs::path out = tether_test::scratch_dir() / "eval_short_out";
+  const Output o = tether("eval --graph " + kGraph + " --sequence " + seq.string() +
+                          " --baseline kcf --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("groundtruth_rect.txt has 24 boxes for 30 images: evaluating frames "
+                       "1-24 only"), std::string::npos) << o.out;
+  std::ifstream csv(out / "per_frame.csv");
+  std::string line;
+  int rows = 0;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 2 * 24) << "24 frames per tracker, nothing past the last box";
+  EXPECT_NE(o.out.find("kcf: frame 24/24"), std::string::npos) << o.out;
+}
+
+TEST(EvalCommand, NegativeMaxFramesAndUnknownProtocolAreRefused) {
+  Output o = tether("eval --graph " + kGraph + " --sequence " + kCrossing + " --max-frames -5");
+  EXPECT_EQ(o.status, 2) << o.out;
+  EXPECT_NE(o.out.find("--max-frames -5: must be a number of frames"), std::string::npos)
+      << o.out;
+  o = tether("eval --graph " + kGraph + " --sequence " + kCrossing + " --protocol ope2");
+  EXPECT_EQ(o.status, 2) << o.out;
+  EXPECT_NE(o.out.find("unknown protocol 'ope2'; choose from ope, tre, sre"), std::string::npos)
+      << o.out;
+  o = tether("eval --graph " + kGraph);
+  EXPECT_EQ(o.status, 2) << o.out;
+  EXPECT_NE(o.out.find("--sequence DIR"), std::string::npos) << o.out;
+  o = tether("eval --graph " + kGraph + " --dataset /nonexistent/otb");
+  EXPECT_EQ(o.status, 2) << o.out;
+  EXPECT_NE(o.out.find("/nonexistent/otb: not a directory"), std::string::npos) << o.out;
 }

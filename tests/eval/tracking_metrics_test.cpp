@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "opencv_baseline.hpp"
 #include "tracking_metrics.hpp"
@@ -66,4 +67,59 @@ TEST(BaselineTrackers, AllNamesConstructAndUnknownOnesAreRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("kcf, csrt"), std::string::npos);
   }
+}
+
+namespace {
+
+Scores run_of(std::vector<double> errors, std::vector<double> overlaps, int lost) {
+  Scores s;
+  s.errors = std::move(errors);
+  s.overlaps = std::move(overlaps);
+  s.frames_lost = lost;
+  return s;
+}
+
+}  // namespace
+
+TEST(TrackingMetrics, RunsArePooledOverAllTheirFramesAsOtbDoes) {
+  // Run A: 4 scored frames, the last lost; run B: 1 frame. OTB (perfPlot.m) counts successes
+  // over all 5 frames: precision at 20 px = 3/5, not the mean of 2/4 and 1/1 (0.75).
+  const double inf = std::numeric_limits<double>::infinity();
+  const Scores a = run_of({0, 10, 30, inf}, {1, 0.52, 0.22, 0}, 1);
+  const Scores b = run_of({5}, {0.62}, 0);
+  const Scores p = pool_runs({a, b});
+  EXPECT_EQ(p.frames_scored, 5);
+  EXPECT_EQ(p.frames_lost, 1);
+  EXPECT_DOUBLE_EQ(p.precision_20, 3.0 / 5);
+  EXPECT_DOUBLE_EQ(p.precision_50, 4.0 / 5);
+  EXPECT_DOUBLE_EQ(p.precision[5], 2.0 / 5);  // errors 0 and 5
+  // IoU > t over {1, 0.52, 0.22, 0, 0.62}: 4 frames for t = 0..0.2 (5 thresholds), 3 for
+  // 0.25..0.5 (6), 2 for 0.55, 0.6 (2), 1 for 0.65..0.95 (7), 0 at 1.
+  EXPECT_DOUBLE_EQ(p.success[4], 4.0 / 5);
+  EXPECT_DOUBLE_EQ(p.success[10], 3.0 / 5);
+  EXPECT_DOUBLE_EQ(p.success[12], 2.0 / 5);
+  EXPECT_DOUBLE_EQ(p.success[13], 1.0 / 5);
+  EXPECT_NEAR(p.success_auc, (5 * 4 + 6 * 3 + 2 * 2 + 7 * 1) / (21.0 * 5), 1e-12);
+  // The same run listed twice (a repeated TRE start) counts twice.
+  EXPECT_DOUBLE_EQ(pool_runs({a, b, b}).precision_20, 4.0 / 6);
+}
+
+TEST(TrackingMetrics, OverallIsTheMeanOverSequences) {
+  const double inf = std::numeric_limits<double>::infinity();
+  // Sequence 1: 5 pooled frames as above (precision_20 0.6); sequence 2: one perfect frame.
+  const Scores s1 = pool_runs({run_of({0, 10, 30, inf}, {1, 0.52, 0.22, 0}, 1),
+                               run_of({5}, {0.62}, 0)});
+  const Scores s2 = pool_runs({run_of({0}, {1}, 0)});
+  const Scores m = mean_over_sequences({s1, s2});
+  EXPECT_NEAR(m.precision_20, (0.6 + 1.0) / 2, 1e-12);  // each sequence weighs the same,
+  EXPECT_NE(m.precision_20, 4.0 / 6);                   // not each frame
+  EXPECT_NEAR(m.success_auc, (s1.success_auc + s2.success_auc) / 2, 1e-12);
+  ASSERT_EQ(m.precision.size(), 51u);
+  ASSERT_EQ(m.success.size(), 21u);
+  for (size_t t = 0; t < m.success.size(); ++t)
+    EXPECT_NEAR(m.success[t], (s1.success[t] + s2.success[t]) / 2, 1e-12) << t;
+  EXPECT_NEAR(m.precision[5], (2.0 / 5 + 1.0) / 2, 1e-12);
+  EXPECT_EQ(m.frames_scored, 6);
+  EXPECT_EQ(m.frames_lost, 1);
+  EXPECT_THROW(mean_over_sequences({}), std::invalid_argument);
 }

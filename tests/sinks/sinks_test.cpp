@@ -92,8 +92,9 @@ TEST(Sinks, OverlayVideoAndCsvHoldEveryFrame) {
   ASSERT_FALSE(first.empty());
   EXPECT_EQ(first.cols, 360);
   EXPECT_EQ(first.rows, 240);
-  // The target box of frame 1 (205,151,17,50) is drawn green on its left edge.
-  const cv::Vec3b px = first.at<cv::Vec3b>(175, 205);
+  // The target box of frame 1 (204,150,17,50 in 0-based pixels: groundtruth_rect.txt's
+  // 1-based 205,151) is drawn green on its left edge.
+  const cv::Vec3b px = first.at<cv::Vec3b>(175, 204);
   EXPECT_GT(px[1], 150);
   EXPECT_LT(px[2], 100);
 
@@ -104,9 +105,9 @@ TEST(Sinks, OverlayVideoAndCsvHoldEveryFrame) {
   std::vector<std::string> rows;
   while (std::getline(in, line)) rows.push_back(line);
   ASSERT_EQ(rows.size(), 12u);
-  EXPECT_EQ(rows[0].rfind("1,0.000000,1,213.500,176.000,", 0), 0u) << rows[0];
+  EXPECT_EQ(rows[0].rfind("1,0.000000,1,212.500,175.000,", 0), 0u) << rows[0];
   // The truth columns come from the truth input: frame 1's box.
-  const std::string truth = ",1,205.000,151.000,17.000,50.000";
+  const std::string truth = ",1,204.000,150.000,17.000,50.000";
   ASSERT_GE(rows[0].size(), truth.size());
   EXPECT_EQ(rows[0].substr(rows[0].size() - truth.size()), truth) << rows[0];
 }

@@ -1,4 +1,5 @@
-// The OTB loader: the three ground-truth separators, frame order, absent boxes and bad input.
+// The OTB loader: OTB's 1-based boxes read as 0-based pixels, the three ground-truth
+// separators, frame order, absent boxes and bad input.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -34,7 +35,7 @@ TEST(OtbSequence, ReadsCommaSeparatedBoxes) {
   const OtbSequence s = OtbSequence::load(dir.string());
   ASSERT_EQ(s.size(), 3u);
   ASSERT_EQ(s.truth.size(), 3u);
-  EXPECT_EQ(s.truth[2], cv::Rect2d(9.5, 10, 11, 12));
+  EXPECT_EQ(s.truth[2], cv::Rect2d(8.5, 9, 11, 12));  // 9.5,10 in OTB's 1-based pixels
   EXPECT_TRUE(s.has_truth(0));
   EXPECT_EQ(fs::path(s.frames[1]).filename(), "0002.jpg");
 }
@@ -43,15 +44,15 @@ TEST(OtbSequence, ReadsTabSeparatedBoxes) {
   auto dir = make_sequence("tab", 2, "1\t2\t3\t4\r\n5\t6\t7\t8\r\n");
   const OtbSequence s = OtbSequence::load(dir.string());
   ASSERT_EQ(s.truth.size(), 2u);
-  EXPECT_EQ(s.truth[1], cv::Rect2d(5, 6, 7, 8));
+  EXPECT_EQ(s.truth[1], cv::Rect2d(4, 5, 7, 8));
 }
 
 TEST(OtbSequence, ReadsSpaceSeparatedBoxes) {
   auto dir = make_sequence("space", 2, "1 2  3 4\n 5 6 7 8 \n\n");
   const OtbSequence s = OtbSequence::load(dir.string());
   ASSERT_EQ(s.truth.size(), 2u);
-  EXPECT_EQ(s.truth[0], cv::Rect2d(1, 2, 3, 4));
-  EXPECT_EQ(s.truth[1], cv::Rect2d(5, 6, 7, 8));
+  EXPECT_EQ(s.truth[0], cv::Rect2d(0, 1, 3, 4));
+  EXPECT_EQ(s.truth[1], cv::Rect2d(4, 5, 7, 8));
 }
 
 TEST(OtbSequence, NanAndZeroBoxesHaveNoTruth) {
@@ -120,6 +121,33 @@ TEST(OtbSequence, LoadsTheCrossingSequence) {
   const OtbSequence s = OtbSequence::load(TETHER_SHARED_DATA "/otb/Crossing");
   EXPECT_EQ(s.size(), 120u);
   EXPECT_EQ(s.truth.size(), 120u);
-  EXPECT_EQ(s.truth[0], cv::Rect2d(205, 151, 17, 50));
+  EXPECT_EQ(s.truth[0], cv::Rect2d(204, 150, 17, 50));  // the file's 205,151 from 1
   EXPECT_EQ(s.read_frame(0).size(), cv::Size(360, 240));
+  EXPECT_EQ(s.name(), "Crossing");
+}
+
+TEST(OtbSequence, OneBasedBoxesIndexTheImageFromZero) {
+  // A white 10x10 square on black at columns 10..19, rows 5..14 (0-based). OTB's MATLAB
+  // convention numbers pixels from 1, so its box is written 11,6,10,10.
+  const fs::path dir = tether_test::scratch_dir() / "otb_one_based";
+  fs::create_directories(dir / "img");
+  cv::Mat img(30, 40, CV_8UC3, cv::Scalar(0, 0, 0));
+  img(cv::Rect(10, 5, 10, 10)).setTo(cv::Scalar(255, 255, 255));
+  cv::imwrite((dir / "img" / "0001.png").string(), img);
+  std::ofstream(dir / "groundtruth_rect.txt") << "11,6,10,10\n";
+  const OtbSequence s = OtbSequence::load(dir.string());
+  ASSERT_EQ(s.truth.size(), 1u);
+  EXPECT_EQ(s.truth[0], cv::Rect2d(10, 5, 10, 10));
+  // The box covers the square exactly: all white inside, black one pixel left of and above it.
+  const cv::Mat f = s.read_frame(0);
+  const cv::Rect r(s.truth[0]);
+  EXPECT_EQ(cv::countNonZero(f(r).reshape(1) == 255), 10 * 10 * 3);
+  EXPECT_EQ(f.at<cv::Vec3b>(r.y, r.x - 1), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(f.at<cv::Vec3b>(r.y - 1, r.x), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(f.at<cv::Vec3b>(r.y + r.height - 1, r.x + r.width - 1), cv::Vec3b(255, 255, 255));
+  // Written back for OTB tools, the box is the file's again.
+  EXPECT_EQ(tether::video::to_otb(s.truth[0]), cv::Rect2d(11, 6, 10, 10));
+  EXPECT_EQ(tether::video::from_otb({11, 6, 10, 10}), s.truth[0]);
+  EXPECT_EQ(OtbSequence::parse_ground_truth((dir / "groundtruth_rect.txt").string())[0],
+            s.truth[0]);
 }

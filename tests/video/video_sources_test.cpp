@@ -153,10 +153,11 @@ TEST(OtbSource, EmitsEveryFrameWithItsGroundTruth) {
   EXPECT_EQ(seen().sizes[0], cv::Size(360, 240));
   const GroundTruth& t0 = seen().truths[0];
   EXPECT_TRUE(t0.present);
-  EXPECT_EQ(t0.box, cv::Rect2d(205, 151, 17, 50));
+  // groundtruth_rect.txt says 205,151,17,50 in OTB's 1-based pixels: 204,150 from 0.
+  EXPECT_EQ(t0.box, cv::Rect2d(204, 150, 17, 50));
   EXPECT_EQ(t0.frame, 1);
-  EXPECT_DOUBLE_EQ(t0.center.x, 205 + 8.5);
-  EXPECT_DOUBLE_EQ(t0.center.y, 151 + 25);
+  EXPECT_DOUBLE_EQ(t0.center.x, 204 + 8.5);
+  EXPECT_DOUBLE_EQ(t0.center.y, 150 + 25);
 }
 
 TEST(OtbSource, FirstFrameAndMaxFrames) {
@@ -165,7 +166,7 @@ TEST(OtbSource, FirstFrameAndMaxFrames) {
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(seen().truths.size(), 4u);
   EXPECT_EQ(seen().truths[0].frame, 3);
-  EXPECT_EQ(seen().truths[0].box, cv::Rect2d(201, 150, 18, 49));
+  EXPECT_EQ(seen().truths[0].box, cv::Rect2d(200, 149, 18, 49));  // line 3: 201,150,18,49
 }
 
 TEST(OtbSource, UnreadableImageFailsNamingTheFile) {

@@ -1,5 +1,6 @@
 #include "tracking_metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -34,6 +35,32 @@ std::vector<double> success_thresholds() {
   return t;
 }
 
+namespace {
+
+// Fills the curves and summary numbers of `s` from its per-frame errors and overlaps.
+void summarise(Scores& s) {
+  s.frames_scored = static_cast<int>(s.errors.size());
+  const double n = std::max(1, s.frames_scored);
+  auto share = [&](auto pred) {
+    int k = 0;
+    for (int i = 0; i < s.frames_scored; ++i) k += pred(i) ? 1 : 0;
+    return s.frames_scored ? k / n : 0.0;
+  };
+  s.precision.clear();
+  s.success.clear();
+  for (double t : precision_thresholds())
+    s.precision.push_back(share([&](int i) { return s.errors[i] <= t; }));
+  for (double t : success_thresholds())
+    s.success.push_back(share([&](int i) { return s.overlaps[i] > t; }));
+  s.precision_20 = share([&](int i) { return s.errors[i] <= 20; });
+  s.precision_50 = share([&](int i) { return s.errors[i] <= 50; });
+  double sum = 0;
+  for (double v : s.success) sum += v;
+  s.success_auc = sum / s.success.size();
+}
+
+}  // namespace
+
 Scores score(const std::vector<TrackedFrame>& tracked, const std::vector<cv::Rect2d>& truth,
              const std::vector<bool>& has_truth) {
   if (tracked.size() != truth.size() || truth.size() != has_truth.size())
@@ -49,23 +76,39 @@ Scores score(const std::vector<TrackedFrame>& tracked, const std::vector<cv::Rec
                           : std::numeric_limits<double>::infinity());
     s.overlaps.push_back(ok ? iou(tracked[i].box, truth[i]) : 0.0);
   }
-  s.frames_scored = static_cast<int>(s.errors.size());
-  const double n = std::max(1, s.frames_scored);
-  auto share = [&](auto pred) {
-    int k = 0;
-    for (int i = 0; i < s.frames_scored; ++i) k += pred(i) ? 1 : 0;
-    return s.frames_scored ? k / n : 0.0;
-  };
-  for (double t : precision_thresholds())
-    s.precision.push_back(share([&](int i) { return s.errors[i] <= t; }));
-  for (double t : success_thresholds())
-    s.success.push_back(share([&](int i) { return s.overlaps[i] > t; }));
-  s.precision_20 = share([&](int i) { return s.errors[i] <= 20; });
-  s.precision_50 = share([&](int i) { return s.errors[i] <= 50; });
-  double sum = 0;
-  for (double v : s.success) sum += v;
-  s.success_auc = sum / s.success.size();
+  summarise(s);
   return s;
+}
+
+Scores pool_runs(const std::vector<Scores>& runs) {
+  Scores s;
+  for (const auto& r : runs) {
+    s.errors.insert(s.errors.end(), r.errors.begin(), r.errors.end());
+    s.overlaps.insert(s.overlaps.end(), r.overlaps.begin(), r.overlaps.end());
+    s.frames_lost += r.frames_lost;
+  }
+  summarise(s);
+  return s;
+}
+
+Scores mean_over_sequences(const std::vector<Scores>& sequences) {
+  if (sequences.empty()) throw std::invalid_argument("mean_over_sequences: no sequence");
+  Scores m;
+  m.precision.assign(precision_thresholds().size(), 0.0);
+  m.success.assign(success_thresholds().size(), 0.0);
+  const double n = static_cast<double>(sequences.size());
+  for (const auto& s : sequences) {
+    if (s.precision.size() != m.precision.size() || s.success.size() != m.success.size())
+      throw std::invalid_argument("mean_over_sequences: a sequence without its curves");
+    for (size_t t = 0; t < m.precision.size(); ++t) m.precision[t] += s.precision[t] / n;
+    for (size_t t = 0; t < m.success.size(); ++t) m.success[t] += s.success[t] / n;
+    m.precision_20 += s.precision_20 / n;
+    m.precision_50 += s.precision_50 / n;
+    m.success_auc += s.success_auc / n;
+    m.frames_scored += s.frames_scored;
+    m.frames_lost += s.frames_lost;
+  }
+  return m;
 }
 
 }  // namespace tether::eval

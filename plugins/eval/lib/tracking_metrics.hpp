@@ -40,4 +40,14 @@ struct Scores {
 Scores score(const std::vector<TrackedFrame>& tracked, const std::vector<cv::Rect2d>& truth,
              const std::vector<bool>& has_truth);
 
+/// Several runs on one sequence (TRE, SRE) as OTB's perfPlot.m averages them: over all runs'
+/// frames together, every scored frame of every run weighing the same (so a long run counts
+/// more than a short one). Keeps the pooled errors and overlaps; frame counts are summed.
+Scores pool_runs(const std::vector<Scores>& runs);
+
+/// OTB's overall plot over a data set: each curve point, precision_20/50 and the AUC are the
+/// mean over sequences, each sequence weighing the same; frame counts are summed; `errors` and
+/// `overlaps` stay empty. Throws std::invalid_argument on an empty list.
+Scores mean_over_sequences(const std::vector<Scores>& sequences);
+
 }  // namespace tether::eval

@@ -32,6 +32,9 @@ bool parse_number(const std::string& tok, double& v) {
 
 }  // namespace
 
+cv::Rect2d from_otb(const cv::Rect2d& b) { return {b.x - 1, b.y - 1, b.width, b.height}; }
+cv::Rect2d to_otb(const cv::Rect2d& b) { return {b.x + 1, b.y + 1, b.width, b.height}; }
+
 std::vector<cv::Rect2d> OtbSequence::parse_ground_truth(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open ground truth file");
@@ -61,7 +64,7 @@ std::vector<cv::Rect2d> OtbSequence::parse_ground_truth(const std::string& path)
     if ((std::isfinite(v[2]) && v[2] < 0) || (std::isfinite(v[3]) && v[3] < 0))
       throw std::runtime_error(path + ":" + std::to_string(lineno) + ": negative box size in '" +
                                line + "'");
-    boxes.emplace_back(v[0], v[1], v[2], v[3]);
+    boxes.push_back(from_otb(cv::Rect2d(v[0], v[1], v[2], v[3])));
   }
   return boxes;
 }
@@ -93,6 +96,12 @@ OtbSequence OtbSequence::load(const std::string& dir) {
                                " images in " + img.string());
   }
   return s;
+}
+
+std::string OtbSequence::name() const {
+  fs::path p(dir);
+  while (!p.empty() && p.filename().empty()) p = p.parent_path();  // "seq/" names "seq"
+  return p.filename().string();
 }
 
 bool OtbSequence::has_truth(size_t frame) const {

@@ -1,4 +1,5 @@
-// otb_source: an OTB-layout image sequence, frame by frame, with its ground-truth box.
+// otb_source: an OTB-layout image sequence, frame by frame, with its ground-truth box, in
+// 0-based pixels (OTB's files are 1-based; OtbSequence converts on reading).
 #include <stdexcept>
 #include <tether/plugin.hpp>
 #include <tether/types.hpp>
@@ -13,7 +14,8 @@ class OtbSource : public Node {
     s.doc("OTB image sequence (img/%04d.jpg + groundtruth_rect.txt): frames and ground truth.");
     image_ = s.output<Image>("image", "frame (bgr8)");
     truth_ = s.output<GroundTruth>("truth", "ground truth of the frame (same stamp): present, "
-                                            "box (x,y,w,h), its centre, frame number");
+                                            "box (x,y,w,h in 0-based pixels: the file's 1-based "
+                                            "x,y minus 1), its centre, frame number (1-based)");
     s.param("path", &path_, "", "sequence folder").required();
     s.param("fps", &fps_, 30.0, "frame rate for stamps and pacing").range(0.1, 1000);
     s.param("realtime", &realtime_, false, "pace frames to `fps`; false: as fast as possible");
