@@ -34,6 +34,17 @@ find_package(Threads REQUIRED)
 
 include(cmake/TetherPlugin.cmake)
 
+# Fuzzing (tests/fuzz, scripts/fuzz.sh): with clang, every library is built for libFuzzer's
+# coverage and with ASan+UBSan; only the fuzz targets are tests in such a build.
+option(TETHER_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(TETHER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TETHER_FUZZ needs clang: CC=clang CXX=clang++ cmake -DTETHER_FUZZ=ON")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(framework)
 add_subdirectory(plugins)
 if(EXISTS ${CMAKE_SOURCE_DIR}/hardware/CMakeLists.txt)
@@ -43,7 +54,9 @@ endif()
 install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tether/graphs)
 
 include(CTest)
-if(BUILD_TESTING)
+if(BUILD_TESTING AND TETHER_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)

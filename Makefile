@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
-.PHONY: all deps configure build demo test check-sanitizers bench clean install
+.PHONY: all deps configure build demo test check-sanitizers fuzz bench clean install
 
 all: build
 
@@ -28,6 +28,11 @@ test: build
 # ASan+UBSan over the whole suite, TSan over the multi-threaded tests (build-asan, build-tsan).
 check-sanitizers: deps
 	JOBS=$(JOBS) scripts/check-sanitizers.sh all
+
+# libFuzzer (clang) on every parser of outside input, FUZZ_SECONDS (default 300) per target, in
+# build-fuzz; `scripts/fuzz.sh ci` is the 30 s run for CI (docs/fuzzing.md).
+fuzz: deps
+	FUZZ_SECONDS=$(or $(FUZZ_SECONDS),300) JOBS=$(JOBS) scripts/fuzz.sh long
 
 bench: build
 	bench/chain_vs_gstreamer.sh $(BUILD_DIR)

@@ -46,6 +46,7 @@ ConfigValue ConfigValue::parse_yaml(const std::string& text) {
     ConfigValue v = detail::from_yaml(YAML::Load(text));
     if (!v.is_null()) return v;
   } catch (const YAML::Exception&) {
+  } catch (const detail::YamlValueTooLarge&) {
   }
   return ConfigValue(text);
 }
@@ -111,24 +112,40 @@ std::string ConfigValue::describe() const {
 }
 
 namespace detail {
+namespace {
 
-ConfigValue from_yaml(const YAML::Node& n) {
+ConfigValue convert(const YAML::Node& n, int depth, size_t& budget) {
+  if (depth > kMaxYamlDepth)
+    throw YamlValueTooLarge("nested more than " + std::to_string(kMaxYamlDepth) +
+                            " levels deep (an alias inside its own anchor, such as "
+                            "'&a [*a]', nests without end)");
+  if (budget-- == 0)
+    throw YamlValueTooLarge("more than " + std::to_string(kMaxYamlValues) +
+                            " values once its aliases are expanded");
   switch (n.Type()) {
     case YAML::NodeType::Scalar: return ConfigValue(n.Scalar());
     case YAML::NodeType::Sequence: {
       std::vector<ConfigValue> items;
-      for (const auto& e : n) items.push_back(from_yaml(e));
+      for (const auto& e : n) items.push_back(convert(e, depth + 1, budget));
       return ConfigValue::list(std::move(items));
     }
     case YAML::NodeType::Map: {
       std::vector<std::pair<std::string, ConfigValue>> entries;
       for (const auto& kv : n)
-        entries.emplace_back(kv.first.IsScalar() ? kv.first.Scalar() : "?", from_yaml(kv.second));
+        entries.emplace_back(kv.first.IsScalar() ? kv.first.Scalar() : "?",
+                             convert(kv.second, depth + 1, budget));
       return ConfigValue::map(std::move(entries));
     }
     default: break;
   }
   return ConfigValue();
+}
+
+}  // namespace
+
+ConfigValue from_yaml(const YAML::Node& n) {
+  size_t budget = kMaxYamlValues;
+  return convert(n, 0, budget);
 }
 
 }  // namespace detail

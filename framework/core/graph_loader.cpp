@@ -1,6 +1,7 @@
 // Reads YAML graph files (with includes and overrides) into a GraphDesc, keeping the file,
 // line and column of every node, edge and parameter for error messages.
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <iterator>
 #include <map>
 #include <set>
+#include <sstream>
 #include <unordered_map>
 
 #include "tether/graph.hpp"
@@ -92,6 +94,35 @@ std::string trim(std::string s) {
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
+/// Where each document of a YAML stream starts, and where its first node is.
+struct DocumentMarks : YAML::EventHandler {
+  std::vector<YAML::Mark> starts, nodes;
+
+  void OnDocumentStart(const YAML::Mark& m) override { starts.push_back(m); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& m) {
+    if (nodes.size() < starts.size()) nodes.push_back(m);
+  }
+};
+
 class Loader {
  public:
   explicit Loader(Diagnostics& d) : diags_(d) {}
@@ -135,9 +166,33 @@ class Loader {
 
   /// One YAML document, with the syntax errors placed.
   bool parse(const std::string& text, const std::string& file, YAML::Node& root) {
-    std::vector<YAML::Node> docs;
+    DocumentMarks docs;
     try {
-      docs = YAML::LoadAll(text);
+      // yaml-cpp 0.7's LoadAll never ends on some bad input (a lone ',': jbeder/yaml-cpp#1040,
+      // each turn a new empty document at the same place), so documents are counted first, up
+      // to three, by events; a document starting where the last one did is that syntax error.
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      while (docs.starts.size() < 3 && parser.HandleNextDocument(docs)) {
+        const size_t n = docs.starts.size();
+        if (n >= 2 && docs.starts[n - 1].pos == docs.starts[n - 2].pos) {
+          const YAML::Mark& m = docs.starts[n - 1];
+          diags_.error({file, m.line + 1, m.column + 1},
+                       "YAML syntax: unexpected '" +
+                           (static_cast<size_t>(m.pos) < text.size() ? text.substr(m.pos, 1) : "") +
+                           "' (a ',' belongs inside [ ] or { })");
+          return false;
+        }
+      }
+      if (docs.nodes.size() > 1) {
+        const YAML::Mark& m = docs.nodes[1];
+        diags_.error({file, m.line + 1, m.column + 1},
+                     "a graph file holds one YAML document, but a second one starts here (after "
+                     "'---'), which would be ignored; merge it into the first or put it in a file "
+                     "of its own");
+        return false;
+      }
+      root = YAML::Load(text);
     } catch (const YAML::DeepRecursion& e) {
       diags_.error({file, e.mark.line + 1, e.mark.column + 1},
                    "the YAML is nested too deeply (more than " + std::to_string(e.depth()) +
@@ -150,13 +205,6 @@ class Loader {
       diags_.error({file, 0, 0}, std::string("cannot read graph file: ") + e.what());
       return false;
     }
-    if (docs.size() > 1) {
-      diags_.error(at(file, docs[1]), "a graph file holds one YAML document, but a second one "
-                                      "starts here (after '---'), which would be ignored; merge "
-                                      "it into the first or put it in a file of its own");
-      return false;
-    }
-    root = docs.empty() ? YAML::Node() : docs[0];
     return true;
   }
 
@@ -185,6 +233,20 @@ class Loader {
     return repeated.count({l.line, l.column}) != 0;
   }
 
+  /// A map key as text. A key that is a list or a map (`? [a, b]`) or empty (`~`) is an error
+  /// here, and the entry is skipped: keys are names.
+  bool key_text(const YAML::Node& key, const std::string& file, const std::string& where,
+                std::string& out) {
+    if (key.IsScalar()) {
+      out = key.Scalar();
+      return true;
+    }
+    diags_.error(at(file, key), std::string("a key ") + where + " is " +
+                                    (key.IsNull() ? "empty" : key.IsSequence() ? "a list" : "a map") +
+                                    "; keys are names");
+    return false;
+  }
+
   /// Node and thread names: letters, digits, '_' and '-', starting with a letter or '_'.
   static bool is_identifier(const std::string& s) {
     if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
@@ -203,7 +265,8 @@ class Loader {
     static const std::vector<std::string> keys = {"include", "nodes", "edges", "defaults",
                                                   "description"};
     for (const auto& kv : root) {
-      auto k = kv.first.as<std::string>();
+      std::string k;
+      if (!key_text(kv.first, file, "at the top level", k)) continue;
       if (std::find(keys.begin(), keys.end(), k) == keys.end())
         diags_.error(at(file, kv.first),
                      "unknown top-level key '" + k + "'" + did_you_mean(k, keys) +
@@ -232,7 +295,8 @@ class Loader {
       } else {
         unique_keys(d, file, "in defaults");
         for (const auto& kv : d) {
-          auto k = kv.first.as<std::string>();
+          std::string k;
+          if (!key_text(kv.first, file, "in defaults", k)) continue;
           if (k == "policy") read_policy(kv.second, file, policy);
           else if (k == "depth") read_depth(kv.second, file, depth);
           else diags_.error(at(file, kv.first), "unknown key '" + k + "' in defaults (allowed: "
@@ -251,7 +315,7 @@ class Loader {
     }
     for (const auto& kv : nodes) {
       NodeDesc n;
-      n.name = kv.first.as<std::string>();
+      if (!key_text(kv.first, file, "in 'nodes'", n.name)) continue;
       n.where = at(file, kv.first);
       if (!is_identifier(n.name)) {
         diags_.error(n.where, "node name '" + n.name + "' is not a name: use letters, digits, "
@@ -267,7 +331,8 @@ class Loader {
       const auto repeated = unique_keys(body, file, "of node '" + n.name + "'");
       for (const auto& f : body) {
         if (skipped(repeated, file, f.first)) continue;
-        auto k = f.first.as<std::string>();
+        std::string k;
+        if (!key_text(f.first, file, "of node '" + n.name + "'", k)) continue;
         if (k == "plugin") {
           n.plugin = f.second.IsScalar() ? f.second.as<std::string>() : "";
         } else if (k == "thread") {
@@ -285,8 +350,16 @@ class Loader {
           const std::string dir = folder_of(file);
           for (const auto& p : f.second) {
             if (skipped(dup, file, p.first)) continue;
-            auto pname = p.first.as<std::string>();
-            n.params[pname] = expand_graph_dir(detail::from_yaml(p.second), dir);
+            std::string pname;
+            if (!key_text(p.first, file, "in the params of node '" + n.name + "'", pname))
+              continue;
+            try {
+              n.params[pname] = expand_graph_dir(detail::from_yaml(p.second), dir);
+            } catch (const detail::YamlValueTooLarge& e) {
+              diags_.error(at(file, p.second), "parameter '" + pname + "' of node '" + n.name +
+                                                   "' is " + e.what() + "; write it out");
+              continue;
+            }
             n.param_locations[pname] = at(file, p.first);
           }
         } else {
@@ -356,7 +429,8 @@ class Loader {
         const auto repeated = unique_keys(e, file, "in an edge");
         for (const auto& kv : e) {
           if (skipped(repeated, file, kv.first)) continue;
-          auto k = kv.first.as<std::string>();
+          std::string k;
+          if (!key_text(kv.first, file, "in an edge", k)) continue;
           if (k == "from") from = kv.second.as<std::string>("");
           else if (k == "to") to = kv.second.as<std::string>("");
           else if (k == "policy") read_policy(kv.second, file, d.policy);

@@ -96,6 +96,22 @@ TEST(EthReader, UcyStepsTenFramesAndSkippedFramesAreMisses) {
   EXPECT_NEAR(k.tracks[0].steps[2].t, 0.8, 1e-12);
 }
 
+TEST(EthReader, HugeFrameGapIsAGapNotBillionsOfMisses) {
+  // Found by the fuzzer (tests/fuzz/regressions/eth_trajectories/): a frame number 1e13 after
+  // the previous one filled 1e12 missed detections, hanging until memory ran out.
+  const std::string p =
+      write_temp("gap.txt", "0 1 1.0 2.0\n6 1 1.5 2.1\n12 1 2.0 2.2\n7807806678066 1 2.5 2.3\n");
+  const TrackSet k = read_tracks({p});
+  ASSERT_EQ(k.tracks.size(), 1u);
+  EXPECT_EQ(k.tracks[0].steps.size(), 4u);
+  EXPECT_EQ(k.tracks[0].detections(), 4);
+  // Up to kMaxEthFilledMisses in a row are still misses.
+  const std::string q = write_temp("long_gap.txt", "0 1 1 2\n6 1 1 2\n" +
+                                                       std::to_string(6 * (kMaxEthFilledMisses + 2)) +
+                                                       " 1 1 2\n");
+  EXPECT_EQ(read_tracks({q}).tracks[0].steps.size(), static_cast<size_t>(kMaxEthFilledMisses + 3));
+}
+
 TEST(BadInput, EmptyFile) {
   const std::string p = write_temp("empty.csv", "");
   const std::string e = read_error(p);

@@ -81,6 +81,62 @@ TEST(GraphLoader, OverridesSetTypedValuesAndNameUnknownNodes) {
             std::string::npos) << d2.format();
 }
 
+// Found by the graph loader's fuzz target (tests/fuzz/regressions/graph_loader/): each of
+// these crashed or hung `tether check` before.
+TEST(GraphLoaderFuzzFindings, AnAliasInsideItsOwnAnchorIsAnErrorNotAStackOverflow) {
+  Diagnostics d;
+  GraphDesc g = load_graph_string("nodes:\n  a: {plugin: null_sink, params: {x: &a [*a]}}\n",
+                                  "alias.yaml", d);
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.format().find("alias.yaml:2:38: error: parameter 'x' of node 'a' is nested more "
+                            "than 256 levels deep"),
+            std::string::npos)
+      << d.format();
+}
+
+TEST(GraphLoaderFuzzFindings, AliasesExpandingBeyondTheLimitAreAnError) {
+  std::string yaml = "nodes:\n  n:\n    plugin: null_sink\n    params:\n      a: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'f'; ++c) {
+    yaml += std::string("      ") + c + ": &" + c + " [";
+    for (int i = 0; i < 10; ++i) yaml += std::string(i ? ", *" : "*") + char(c - 1);
+    yaml += "]\n";
+  }
+  Diagnostics d;
+  load_graph_string(yaml, "laughs.yaml", d);
+  // d holds 11111 values once expanded (e and f more): refused; c (1111) loads.
+  EXPECT_NE(d.format().find("parameter 'd' of node 'n' is more than 10000 values once its "
+                            "aliases are expanded"),
+            std::string::npos)
+      << d.format();
+  EXPECT_NE(d.format().find("parameter 'f'"), std::string::npos) << d.format();
+  EXPECT_EQ(d.format().find("parameter 'c'"), std::string::npos) << d.format();
+}
+
+TEST(GraphLoaderFuzzFindings, KeysThatAreListsOrMapsAreErrorsNotExceptions) {
+  Diagnostics d;
+  load_graph_string("? [k]\n: 1\nnodes:\n  ? [a]\n  : {plugin: null_sink}\n"
+                    "  b: {plugin: null_sink, params: {? {m: 1} : 2}}\n",
+                    "keys.yaml", d);
+  const std::string e = d.format();
+  EXPECT_NE(e.find("keys.yaml:1:3: error: a key at the top level is a list; keys are names"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("keys.yaml:4:5: error: a key in 'nodes' is a list"), std::string::npos) << e;
+  EXPECT_NE(e.find("keys.yaml:6:37: error: a key in the params of node 'b' is a map"),
+            std::string::npos)
+      << e;
+}
+
+TEST(GraphLoaderFuzzFindings, ALoneCommaIsASyntaxErrorNotAnEndlessLoop) {
+  // yaml-cpp 0.7's LoadAll loops for ever on these, allocating (jbeder/yaml-cpp#1040).
+  for (const char* text : {",", "[a, b], c\n"}) {
+    Diagnostics d;
+    load_graph_string(text, "comma.yaml", d);
+    EXPECT_NE(d.format().find("comma.yaml:1:"), std::string::npos) << d.format();
+    EXPECT_NE(d.format().find("YAML syntax: unexpected ','"), std::string::npos) << d.format();
+  }
+}
+
 TEST(GraphBuilder, ResolvesForwardedTypesAndTopologicalOrder) {
   Diagnostics d;
   GraphDesc g = load_graph_string(R"(

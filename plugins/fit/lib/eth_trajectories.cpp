@@ -92,9 +92,10 @@ TrackSet read_eth(const std::string& path, const EthOptions& options) {
     t.name = path + ":" + id_text(id);
     for (size_t i = 0; i < r.size(); ++i) {
       if (i > 0 && step > 0) {
-        // Frames skipped inside a track are missed detections.
+        // Frames skipped inside a track are missed detections; a longer absence is a gap
+        // (filling it would take memory without bound: frame numbers are up to 1e50).
         const double k = (r[i].frame - r[i - 1].frame) / step;
-        const long long whole = std::llround(k);
+        const long long whole = k <= kMaxEthFilledMisses + 1 ? std::llround(k) : 0;
         if (whole > 1 && std::abs(k - whole) < 1e-6)
           for (long long j = 1; j < whole; ++j) {
             Detection miss;

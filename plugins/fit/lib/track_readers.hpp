@@ -22,7 +22,9 @@ struct EthOptions {
 };
 
 /// Whitespace-separated `frame id x y [...]`, several pedestrians interleaved; grouped by id.
-/// Frames a pedestrian skips inside its track become missed detections.
+/// Frames a pedestrian skips inside its track become missed detections, up to
+/// kMaxEthFilledMisses in a row; a longer absence is left a gap (normalise_tracks splits there).
+inline constexpr long long kMaxEthFilledMisses = 1000;
 TrackSet read_eth(const std::string& path, const EthOptions& options = {});
 
 struct LogOptions {

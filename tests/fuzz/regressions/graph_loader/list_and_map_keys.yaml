@@ -1,0 +1,4 @@
+nodes:
+  ? [k]
+  : {plugin: null_sink}
+  b: {plugin: null_sink, params: {? {m: 1} : 2}}

@@ -1,0 +1,2 @@
+nodes:
+  a: {plugin: null_sink, params: {x: &a [*a]}}
