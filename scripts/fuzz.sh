@@ -35,7 +35,7 @@ fi
 cmake --build "$dir" -j "$jobs" --target $(printf 'fuzz_%s ' "${targets[@]}")
 [ "$seconds" -gt 0 ] || exit 0
 
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0} UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 failed=()
 for t in "${targets[@]}"; do
   mkdir -p "$dir/fuzz/corpus/$t" "$dir/fuzz/artifacts/$t"

@@ -77,6 +77,27 @@ TEST(TrackLog, ReadsTheTargetStreamWithMisses) {
   EXPECT_NEAR(from_log.model.R(1, 1), direct.model.R(1, 1), 1e-4 * direct.model.R(1, 1));
 }
 
+TEST(TrackLog, LogTimesSpanningMoreThan2To63NanosecondsAreNotASignedOverflow) {
+  // Seen while fuzzing the MCAP reader (tests/fuzz/regressions/mcap_reader/): stamps 1 and
+  // 2^63 ns were subtracted as int64_t, undefined behaviour (UBSan: signed integer overflow).
+  const std::string path = tether_test::scratch_path("tether_fit_span.mcap");
+  {
+    rec::McapWriter w(path);
+    const uint16_t schema =
+        w.add_schema("tether.Target", "jsonschema", rec::schema_text("tether.Target"));
+    const uint16_t det = w.add_channel(schema, "det.target", "json", {{"tether_type", "Target"}});
+    tether::Target t;
+    t.present = true;
+    t.center = {1, 2};
+    for (const uint64_t stamp : {uint64_t{1}, uint64_t{1} << 63})
+      w.write_message(det, 0, stamp, stamp, rec::to_json(t, 1).dump());
+  }
+  const TrackSet s = read_track_log(path);
+  ASSERT_EQ(s.tracks.size(), 1u);
+  ASSERT_EQ(s.tracks[0].steps.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.tracks[0].steps[1].t, static_cast<double>((uint64_t{1} << 63) - 1) * 1e-9);
+}
+
 TEST(TrackLog, SeveralTargetChannelsNeedATopic) {
   const std::string path = write_log(simulated(), "tether_fit_two.mcap", true);
   try {

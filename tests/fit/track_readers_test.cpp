@@ -112,6 +112,15 @@ TEST(EthReader, HugeFrameGapIsAGapNotBillionsOfMisses) {
   EXPECT_EQ(read_tracks({q}).tracks[0].steps.size(), static_cast<size_t>(kMaxEthFilledMisses + 3));
 }
 
+TEST(BadInput, AWideHeaderOverManyBlankLinesIsNotAQuadraticAllocation) {
+  // Seen while writing the CSV fuzz target (tests/fuzz/regressions/track_csv/): the table
+  // reserved lines x header cells up front, 80 GB for this 200 kB file: std::bad_alloc.
+  const std::string p = write_temp("wide.csv", "track,t,x,y" + std::string(100000, ',') + "\n" +
+                                                   std::string(100000, '\n'));
+  const std::string e = read_error(p);
+  EXPECT_NE(e.find(p + ": no data rows after the header"), std::string::npos) << e;
+}
+
 TEST(BadInput, EmptyFile) {
   const std::string p = write_temp("empty.csv", "");
   const std::string e = read_error(p);

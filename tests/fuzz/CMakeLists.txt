@@ -30,8 +30,10 @@ function(tether_add_fuzz_target name)
               -timeout=${TETHER_FUZZ_INPUT_TIMEOUT} -rss_limit_mb=${TETHER_FUZZ_RSS_MB}
               -print_final_stats=1 -artifact_prefix=${fuzz_out}/artifacts/${name}/
               ${fuzz_out}/corpus/${name} ${seeds} ${regressions})
-    set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz
-      TIMEOUT 0 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+    # libFuzzer stops itself; the test timeout only catches a run that cannot stop.
+    math(EXPR ctest_timeout "${TETHER_FUZZ_SECONDS} + 300")
+    set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT ${ctest_timeout}
+      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   else()
     set(target fuzz_${name}_replay)
     add_executable(${target} ${F_SOURCES} ${fuzz_dir}/replay_main.cpp)

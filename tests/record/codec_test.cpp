@@ -198,6 +198,22 @@ TEST(ImageCodec, CorruptImageDataIsAClearError) {
   EXPECT_THROW(image_to_json(empty, 7, {}), CodecError);
 }
 
+TEST(ImageCodec, RawImageStepTimesHeightWrappingRoundIsAnErrorNotACrash) {
+  // Seen while fuzzing the MCAP reader (tests/fuzz/regressions/mcap_reader/): step 2^63 and
+  // height 2 made step * height 0, which passed the size check; row 1 was read 2^63 bytes on.
+  const json r = {{"timestamp", {{"sec", 1}, {"nsec", 0}}}, {"frame_id", ""}, {"width", 1},
+                  {"height", 2}, {"encoding", "mono8"}, {"step", uint64_t{1} << 63},
+                  {"data", ""}};
+  try {
+    image_from_json(r);
+    FAIL() << "accepted";
+  } catch (const CodecError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs 2 rows of 9223372036854775808 bytes, has 0"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(DepthCodec, DepthIsRawImage32FC1BitExactWithNaN) {
   const auto script = rtest::make_script(1);
   for (const auto& s : script)

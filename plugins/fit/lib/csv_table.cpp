@@ -119,7 +119,9 @@ CsvTable CsvTable::read(const std::string& path) {
       for (const Span& c : row) t.header_.emplace_back(text.substr(c.begin, c.size));
       t.header_line_ = n;
       have_header = true;
-      t.cells_.reserve(t.lines_.capacity() * row.size());
+      // Every cell ends in a ',' or a newline, so the text bounds the cells: a wide header
+      // over many blank lines must not reserve lines x width (quadratic in the file size).
+      t.cells_.reserve(std::min(t.lines_.capacity() * row.size(), text.size() + 1));
       continue;
     }
     if (row.size() != t.header_.size())

@@ -81,10 +81,9 @@ TrackSet read_track_log(const std::string& path, const LogOptions& options,
       }
       Detection d;
       // Seconds since the first message, from integer nanoseconds: epoch stamps in seconds
-      // would keep only about 0.2 us of resolution in a double.
-      d.t = static_cast<double>(static_cast<int64_t>(refs[i].log_time) -
-                                static_cast<int64_t>(refs[0].log_time)) *
-            1e-9;
+      // would keep only about 0.2 us of resolution in a double. refs are in log-time order, so
+      // the unsigned difference is exact (a signed one overflows past 2^63 ns).
+      d.t = static_cast<double>(refs[i].log_time - refs[0].log_time) * 1e-9;
       d.present = m.present;
       d.z = {m.center.x, m.center.y};
       d.line = static_cast<int>(i + 1);  // message number: logs have no lines

@@ -115,11 +115,13 @@ cv::Mat raw_pixels(const json& j) {
   }
   const int type = cv_type_of(encoding);
   const size_t row = static_cast<size_t>(width) * CV_ELEM_SIZE(type);
-  if (width < 0 || height < 0 || step < row || data.size() < step * static_cast<size_t>(height))
+  const size_t rows = static_cast<size_t>(height);
+  // Compared by division: a step near 2^64 times the height wraps round to a small size.
+  if (width < 0 || height < 0 || step < row || (rows > 0 && step > data.size() / rows))
     throw CodecError("foxglove.RawImage " + std::to_string(width) + "x" + std::to_string(height) +
                      " " + encoding + " with step " + std::to_string(step) + " needs " +
-                     std::to_string(step * static_cast<size_t>(height)) + " bytes, has " +
-                     std::to_string(data.size()));
+                     std::to_string(height) + " rows of " + std::to_string(step) +
+                     " bytes, has " + std::to_string(data.size()) + " bytes");
   cv::Mat m(height, width, type);
   for (int r = 0; r < height; ++r)
     std::memcpy(m.ptr(r), data.data() + static_cast<size_t>(r) * step, row);
