@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "mcap_format.hpp"
 #include "mcap_reader.hpp"
 #include "record_test_nodes.hpp"
 #include "test_files.hpp"
@@ -216,4 +217,146 @@ TEST(Player, ATruncatedLogReplaysItsReadablePart) {
   EXPECT_GT(got.size(), 0u);
   EXPECT_EQ(got.size(), log.messages().size());
   EXPECT_LT(got.size(), script.size());
+}
+
+namespace {
+
+// The byte offset of a digit inside a Target message's payload in the middle of the log, to
+// change into another digit: the message still decodes, only the CRC tells.
+uint64_t digit_in_a_middle_target(const McapReader& log) {
+  const McapChannel* c = log.find_topic("/target");
+  EXPECT_NE(c, nullptr);
+  const auto refs = log.messages_of(*c);
+  const McapMessageRef& m = refs.at(refs.size() / 2);
+  const std::string data = log.read_data(m);
+  const size_t at = data.find_first_of("123456789", data.find("\"center\""));
+  EXPECT_NE(at, std::string::npos) << data;
+  return m.data_offset + at;
+}
+
+// The recorded log's messages rewritten as another writer would: in chunks of `per_chunk`
+// messages, each chunk with its CRC, no data section CRC.
+std::string chunked_copy(const std::string& path, size_t per_chunk) {
+  using namespace tether::record::mcap;
+  McapReader log(path);
+  std::string defs;
+  for (const auto& [id, sc] : log.schemas()) {
+    RecordBuilder b;
+    b.u16(sc.id);
+    b.str(sc.name);
+    b.str(sc.encoding);
+    b.str(sc.data);
+    defs += b.record(kSchema);
+  }
+  for (const auto& [id, ch] : log.channels()) {
+    RecordBuilder b;
+    b.u16(ch.id);
+    b.u16(ch.schema_id);
+    b.str(ch.topic);
+    b.str(ch.message_encoding);
+    b.string_map(ch.metadata);
+    defs += b.record(kChannel);
+  }
+  const std::string magic(reinterpret_cast<const char*>(kMagic), kMagicSize);
+  RecordBuilder header;
+  header.str("");
+  header.str("chunked copy");
+  std::string out = magic + header.record(kHeader);
+  const auto& msgs = log.messages();
+  for (size_t first = 0; first < msgs.size(); first += per_chunk) {
+    std::string records = first == 0 ? defs : "";
+    const size_t last = std::min(msgs.size(), first + per_chunk);
+    for (size_t i = first; i < last; ++i) {
+      RecordBuilder m;
+      m.u16(msgs[i].channel_id);
+      m.u32(msgs[i].sequence);
+      m.u64(msgs[i].log_time);
+      m.u64(msgs[i].publish_time);
+      const std::string data = log.read_data(msgs[i]);
+      m.bytes(data.data(), data.size());
+      records += m.record(kMessage);
+    }
+    RecordBuilder chunk;
+    chunk.u64(msgs[first].log_time);
+    chunk.u64(msgs[last - 1].log_time);
+    chunk.u64(records.size());
+    chunk.u32(crc32_update(0, records.data(), records.size()));
+    chunk.str("");
+    chunk.u64(records.size());
+    chunk.bytes(records.data(), records.size());
+    out += chunk.record(kChunk);
+  }
+  RecordBuilder end, footer;
+  end.u32(0);
+  footer.u64(0);
+  footer.u64(0);
+  footer.u32(0);
+  return out + end.record(kDataEnd) + footer.record(kFooter) + magic;
+}
+
+}  // namespace
+
+// Issue 8, defect 7: the player said "replaying the readable part" of a log whose data CRC did
+// not match, then replayed every message, the damaged one too.
+TEST(Player, ADamagedUnchunkedLogIsRefusedUnlessUnverifiedMessagesAreAskedFor) {
+  const std::string path = rtest::temp_path("good.mcap");
+  record(rtest::make_script(8), path);
+  std::string bytes = rtest::slurp(path);
+  McapReader good(path);
+  const uint64_t at = digit_in_a_middle_target(good);
+  bytes[at] = bytes[at] == '9' ? '8' : static_cast<char>(bytes[at] + 1);
+  const std::string damaged = rtest::temp_path("damaged.mcap");
+  rtest::spit(damaged, bytes);
+  McapReader log(damaged);
+  ASSERT_TRUE(log.status().damaged) << log.status().problem;
+  ASSERT_EQ(log.status().intact_messages, 0u);
+  ASSERT_EQ(log.messages().size(), good.messages().size());
+
+  rtest::received().clear();
+  std::string err;
+  EXPECT_FALSE(rtest::run_graph_yaml(player_graph(damaged), true, &err));
+  EXPECT_NE(err.find("damaged log"), std::string::npos) << err;
+  EXPECT_NE(err.find("not replaying it"), std::string::npos) << err;
+  EXPECT_NE(err.find("replay_unverified: true"), std::string::npos) << err;
+  EXPECT_TRUE(rtest::received()["col"].empty());
+
+  // Asked for, every message read goes out (one of them changed).
+  const auto all = replay(damaged, "rate: 0, replay_unverified: true");
+  EXPECT_EQ(all.size(), replay(path).size());
+}
+
+TEST(Player, ADamagedChunkedLogReplaysOnlyTheChunksBeforeTheDamage) {
+  const std::string path = rtest::temp_path("flat.mcap");
+  record(rtest::make_script(8), path);
+  const size_t per_chunk = 10;
+  std::string bytes = chunked_copy(path, per_chunk);
+  const std::string chunked = rtest::temp_path("chunked.mcap");
+  rtest::spit(chunked, bytes);
+  McapReader intact(chunked);
+  ASSERT_FALSE(intact.status().damaged) << intact.status().problem;
+  const size_t total = intact.messages().size();
+  ASSERT_GT(total, 3 * per_chunk);
+  EXPECT_EQ(replay(chunked).size(), total);
+
+  // A byte inside the third chunk's records: its CRC no longer matches.
+  const McapMessageRef& victim = intact.messages()[2 * per_chunk + 3];
+  ASSERT_GE(victim.chunk_buffer, -1);
+  const size_t at = bytes.find(intact.read_data(victim));
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 1] ^= 0x01;
+  const std::string damaged = rtest::temp_path("chunked_damaged.mcap");
+  rtest::spit(damaged, bytes);
+  McapReader log(damaged);
+  ASSERT_TRUE(log.status().damaged) << log.status().problem;
+  ASSERT_EQ(log.status().intact_messages, 2 * per_chunk);
+
+  const auto got = replay(damaged);
+  EXPECT_EQ(got.size(), 2 * per_chunk);
+  // Every message that went out is one of the two intact chunks', none of the later ones.
+  uint64_t last_intact = 0;
+  for (size_t i = 0; i < 2 * per_chunk; ++i)
+    last_intact = std::max(last_intact, intact.messages()[i].log_time);
+  for (const auto& r : got) EXPECT_LE(static_cast<uint64_t>(r.stamp_ns), last_intact);
+  // The reader stops at the damaged chunk: asking for unverified messages adds none here.
+  EXPECT_EQ(replay(damaged, "rate: 0, replay_unverified: true").size(), log.messages().size());
 }

@@ -40,13 +40,13 @@ class McapPlayer : public Node {
     s.param("rate", &rate_, 1.0,
             "replay speed: 1 recorded speed, 2 twice as fast, 0 as fast as possible")
         .range(0, 1e6);
+    s.param("replay_unverified", &replay_unverified_, false,
+            "damaged log: also replay the messages no CRC vouches for (they may hold the damage)");
   }
 
   void start(const Params&) override {
     reader_ = std::make_unique<McapReader>(path_);
-    if (!reader_->status().complete)
-      spdlog::warn("mcap_player: '{}': {}; replaying the readable part", path_,
-                   reader_->status().describe(reader_->messages().size()));
+    const size_t replayable = replayable_messages();
 
     std::array<std::string, kPorts> chosen = chosen_;
     if (std::all_of(chosen.begin(), chosen.end(), [](const std::string& t) { return t.empty(); }))
@@ -70,7 +70,8 @@ class McapPlayer : public Node {
                                     " (topics: " + topic_list() + ")");
       port_of_channel[c->id] = static_cast<int>(i);
     }
-    for (const McapMessageRef& m : reader_->messages()) {
+    for (size_t i = 0; i < replayable; ++i) {
+      const McapMessageRef& m = reader_->messages()[i];
       auto it = port_of_channel.find(m.channel_id);
       if (it != port_of_channel.end()) queue_.push_back({m, it->second});
     }
@@ -122,6 +123,46 @@ class McapPlayer : public Node {
     McapMessageRef ref;
     int port;
   };
+
+  // How many leading messages (file order) go out. A cut log: all it holds. A damaged one
+  // (a CRC that does not match, a record that is not what it says): only those a matching CRC
+  // vouches for, as `fit` does, since any other may hold the damage; none vouched for is an
+  // error unless `replay_unverified` asks for them anyway.
+  size_t replayable_messages() const {
+    const McapStatus& st = reader_->status();
+    const size_t read = reader_->messages().size();
+    if (!st.damaged) {
+      if (st.complete) return read;
+      spdlog::warn("mcap_player: '{}': {}; replaying the readable part", path_, st.describe(read));
+      return read;
+    }
+    const std::string what = "damaged log: " + st.problem + "; read " + std::to_string(read) +
+                             " messages up to byte " + std::to_string(st.readable_bytes) + " of " +
+                             std::to_string(st.file_size);
+    if (st.intact_messages >= read) {
+      spdlog::warn("mcap_player: '{}': {}; the data section CRC matches, replaying all {}", path_,
+                   what, read);
+      return read;
+    }
+    if (replay_unverified_) {
+      spdlog::warn("mcap_player: '{}': {}; replay_unverified: replaying all {}, of which {} no "
+                   "CRC vouches for and any may hold the damage",
+                   path_, what, read, read - st.intact_messages);
+      return read;
+    }
+    if (st.intact_messages == 0)
+      throw std::runtime_error(
+          "log '" + path_ + "': " + what + ". No CRC that matched vouches for any message (an " +
+          "unchunked log has only its data section's), so any of them may hold the damage: not " +
+          "replaying it. `tether log info` shows the log; replay an undamaged copy, or set " +
+          "param 'replay_unverified: true' to replay the " + std::to_string(read) +
+          " messages anyway");
+    spdlog::warn("mcap_player: '{}': {}; replaying only the {} messages before the damage (in "
+                 "chunks whose CRC matches), leaving out the other {} (param "
+                 "'replay_unverified: true' replays them too)",
+                 path_, what, st.intact_messages, read - st.intact_messages);
+    return st.intact_messages;
+  }
 
   std::vector<std::string> topic_names() const {
     std::vector<std::string> names;
@@ -195,6 +236,7 @@ class McapPlayer : public Node {
   std::string path_;
   std::array<std::string, kPorts> chosen_;  ///< the `<port>_topic` params
   double rate_ = 1.0;
+  bool replay_unverified_ = false;
   std::unique_ptr<McapReader> reader_;
   std::vector<Item> queue_;
   size_t next_ = 0;
