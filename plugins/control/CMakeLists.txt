@@ -8,3 +8,5 @@ tether_add_plugin(tether_control
   SOURCES nodes/pan_tilt_pd.cpp nodes/base_rotation.cpp nodes/face_area_speed.cpp
           nodes/velocity_mux.cpp nodes/command_log.cpp
   LIBRARIES tether::msgs tether_control_laws)
+# command_log writes its rows like the CSV sinks (plugins/sinks/row_file.hpp).
+target_include_directories(tether_control PRIVATE ${PROJECT_SOURCE_DIR}/plugins/sinks)

@@ -4,9 +4,9 @@
 #include <tether/types.hpp>
 
 #include <cstdio>
-#include <fstream>
 
 #include "output_path.hpp"
+#include "row_file.hpp"
 
 namespace tether::sinks {
 
@@ -20,14 +20,17 @@ class TargetCsvWriter : public Node {
                  .latest()
                  .optional();
     s.param("path", &path_, "", "CSV file").required();
+    s.param("buffered", &buffered_, false,
+            "false: each row reaches the file as it is written, so a crash or SIGKILL loses "
+            "none; true: rows are written in blocks (fewer writes, a crash loses the last "
+            "block)");
   }
 
   void start(const Params&) override {
     check_writable(path_, "target CSV");
-    out_.open(path_, std::ios::trunc);
-    if (!out_) throw std::runtime_error("cannot open target CSV '" + path_ + "' for writing");
-    out_ << "frame,stamp_s,present,cx,cy,area,box_x,box_y,box_w,box_h,confidence,"
-            "has_truth,truth_x,truth_y,truth_w,truth_h\n";
+    out_.open(path_, "target CSV", buffered_);
+    out_.write("frame,stamp_s,present,cx,cy,area,box_x,box_y,box_w,box_h,confidence,"
+               "has_truth,truth_x,truth_y,truth_w,truth_h\n");
   }
 
   void process(Context& ctx) override {
@@ -42,8 +45,7 @@ class TargetCsvWriter : public Node {
                   ++frame_, ctx.stamp_ns() * 1e-9, t->present ? 1 : 0, t->center.x, t->center.y,
                   t->area, t->box.x, t->box.y, t->box.width, t->box.height, t->confidence,
                   g.present ? 1 : 0, g.box.x, g.box.y, g.box.width, g.box.height);
-    out_ << row;
-    if (!out_) throw std::runtime_error("write to target CSV '" + path_ + "' failed (disk full?)");
+    out_.write(row);
   }
 
   void stop() override { out_.close(); }
@@ -52,7 +54,8 @@ class TargetCsvWriter : public Node {
   Input<Target> in_;
   Input<GroundTruth> truth_;
   std::string path_;
-  std::ofstream out_;
+  bool buffered_ = false;
+  RowFile out_;
   long long frame_ = 0;
 };
 

@@ -4,9 +4,10 @@
 #include <tether/types.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <stdexcept>
+
+#include "row_file.hpp"
 
 namespace tether::control {
 
@@ -17,16 +18,15 @@ class CommandLog : public Node {
     in_ = s.input<Any>("command", "a VelocityCommand or PanTiltCommand");
     s.param("path", &path_, "", "CSV file to write; empty: print to stderr");
     s.param("every", &every_, 1, "print every n-th message (stderr only)").range(1, 1000000);
+    s.param("buffered", &buffered_, false,
+            "false: each row reaches the file as it is written, so a crash or SIGKILL loses "
+            "none; true: rows are written in blocks (fewer writes, a crash loses the last "
+            "block)");
   }
 
   void start(const Params&) override {
-    if (!path_.empty()) {
-      file_.open(path_, std::ios::trunc);
-      if (!file_)
-        throw std::runtime_error("cannot write command log '" + path_ +
-                                 "': check that its folder exists and is writable");
-    }
-    out() << "stamp_ns,type,linear,angular,pan,tilt,pan_rate,tilt_rate,rates\n";
+    if (!path_.empty()) file_.open(path_, "command log", buffered_);
+    write("stamp_ns,type,linear,angular,pan,tilt,pan_rate,tilt_rate,rates\n");
   }
 
   void process(Context& ctx) override {
@@ -45,20 +45,22 @@ class CommandLog : public Node {
       throw std::runtime_error(std::string("command_log takes VelocityCommand or "
                                            "PanTiltCommand, got ") + pk.type());
     }
-    if (!path_.empty() || count_ % every_ == 0) out() << row;
+    if (!path_.empty() || count_ % every_ == 0) write(row);
     ++count_;
   }
 
-  void stop() override {
-    if (file_.is_open()) file_.close();
-  }
+  void stop() override { file_.close(); }
 
  private:
-  std::ostream& out() { return path_.empty() ? std::cerr : static_cast<std::ostream&>(file_); }
+  void write(const std::string& row) {
+    if (path_.empty()) std::cerr << row;
+    else file_.write(row);
+  }
   Input<Any> in_;
   std::string path_;
-  std::ofstream file_;
+  sinks::RowFile file_;
   int every_ = 1;
+  bool buffered_ = false;
   long count_ = 0;
 };
 
