@@ -52,10 +52,13 @@ gi = m / statistics.median(float(x) for x in sys.argv[3].split())
 gt = m / statistics.median(float(x) for x in sys.argv[4].split())
 print(f"tether   in-thread {t['inline_msgs_per_s']:12.0f} msg/s   threaded {t['threaded_msgs_per_s']:12.0f} msg/s")
 print(f"gstreamer identity {gi:12.0f} msg/s   with queues {gt:12.0f} msg/s")
+print(f"tether   worker pool ({t['pool_workers']} workers) {t['pool_msgs_per_s']:12.0f} msg/s")
 print(f"hop between threads: p50 {t['threaded_hop_p50_us']:.2f} us, p99 {t['threaded_hop_p99_us']:.2f} us")
+print(f"hop in the pool:     p50 {t['pool_hop_p50_us']:.2f} us, p99 {t['pool_hop_p99_us']:.2f} us")
 out = dict(t)
 out.update({"gst_inline_msgs_per_s": gi, "gst_threaded_msgs_per_s": gt,
             "inline_ratio": t["inline_msgs_per_s"] / gi,
-            "threaded_ratio": t["threaded_msgs_per_s"] / gt})
+            "threaded_ratio": t["threaded_msgs_per_s"] / gt,
+            "pool_ratio": t["pool_msgs_per_s"] / gt})
 print(json.dumps(out))
 PY

@@ -26,10 +26,12 @@ if [ "$which" = asan ] || [ "$which" = all ]; then
 fi
 
 if [ "$which" = tsan ] || [ "$which" = all ]; then
-  echo "== thread: runtime, schedulers, faults, recording (build-tsan)"
+  echo "== thread: runtime, schedulers and worker pool, faults, recording (build-tsan)"
   configure build-tsan thread
-  tsan_tests=(framework_test faults_test record_graph_test record_crash_test)
-  cmake --build build-tsan -j "$jobs" --target "${tsan_tests[@]}" tether_core_nodes tether_record
+  tsan_tests=(framework_test faults_test node_faults_test sink_faults_test record_graph_test
+              record_crash_test)
+  cmake --build build-tsan -j "$jobs" --target "${tsan_tests[@]}" fault_child tether_core_nodes \
+    tether_record tether_sinks tether_control
   export TETHER_PLUGIN_PATH=$PWD/build-tsan/lib/tether TSAN_OPTIONS="halt_on_error=1 suppressions=$PWD/scripts/tsan.supp"
   for t in "${tsan_tests[@]}"; do
     echo "-- $t"

@@ -21,11 +21,15 @@ class Guard {
 }  // namespace
 
 EdgeQueue::EdgeQueue(QueuePolicy policy, size_t depth, bool bounded)
-    : cap_(policy == QueuePolicy::KeepLatest ? 1 : depth), policy_(policy), bounded_(bounded) {
+    : cap_(policy == QueuePolicy::KeepLatest ? 1 : depth),
+      policy_(policy),
+      bounded_(bounded),
+      blocks_(bounded && policy == QueuePolicy::Block) {
   // Unbounded queues are lossless whatever the policy, except keep-latest, which is a value.
   if (!bounded_ && policy_ != QueuePolicy::KeepLatest) cap_ = 16;
+  limit_ = cap_;
   ring_.resize(cap_);
-  capacity_.store(cap_, std::memory_order_relaxed);
+  capacity_.store(limit_, std::memory_order_relaxed);
 }
 
 void EdgeQueue::grow() {
@@ -34,26 +38,35 @@ void EdgeQueue::grow() {
   ring_.swap(bigger);
   head_ = 0;
   cap_ = ring_.size();
-  capacity_.store(cap_, std::memory_order_relaxed);
+  if (!bounded_) {
+    limit_ = cap_;
+    capacity_.store(limit_, std::memory_order_relaxed);
+  }
 }
 
-void EdgeQueue::push(Packet p, const std::atomic<bool>& abort) {
+void EdgeQueue::push(Packet p, const std::atomic<bool>& abort, bool may_block) {
   for (;;) {
     uint32_t seen = space_.epoch();
     {
       Guard lock(m_, bounded_);
-      if (count_ == cap_) {
+      if (abandoned_.load(std::memory_order_relaxed)) {
+        dropped.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      bool over = false;  // room past the depth: lossless unbounded queues, pool producers
+      if (count_ >= limit_) {
         if (policy_ == QueuePolicy::KeepLatest || (bounded_ && policy_ == QueuePolicy::DropOldest)) {
           ring_[head_] = Packet();
           head_ = (head_ + 1) % cap_;
           --count_;
           depth_.store(count_, std::memory_order_relaxed);
           dropped.fetch_add(1, std::memory_order_relaxed);
-        } else if (!bounded_) {
-          grow();
+        } else if (!bounded_ || !may_block) {
+          over = true;
         }
       }
-      if (count_ < cap_) {
+      if (count_ < limit_ || over) {
+        if (count_ == cap_) grow();
         ring_[(head_ + count_) % cap_] = std::move(p);
         ++count_;
         depth_.store(count_, std::memory_order_relaxed);
@@ -79,6 +92,19 @@ void EdgeQueue::close() {
   if (consumer) consumer->notify();
 }
 
+void EdgeQueue::abandon() {
+  {
+    Guard lock(m_, bounded_);
+    abandoned_.store(true, std::memory_order_relaxed);
+    for (size_t i = 0; i < count_; ++i) ring_[(head_ + i) % cap_] = Packet();
+    dropped.fetch_add(count_, std::memory_order_relaxed);
+    head_ = count_ = 0;
+    depth_.store(0, std::memory_order_relaxed);
+  }
+  space_.notify();
+  if (producer) producer->notify();
+}
+
 bool EdgeQueue::peek(Packet& out) {
   Guard lock(m_, bounded_);
   if (count_ == 0) return false;
@@ -95,7 +121,10 @@ bool EdgeQueue::pop(Packet& out) {
     --count_;
     depth_.store(count_, std::memory_order_relaxed);
   }
-  if (bounded_ && policy_ == QueuePolicy::Block) space_.notify();  // only a blocking producer waits
+  if (blocks_) {  // only a blocking producer waits, on a thread or in the pool
+    space_.notify();
+    if (producer) producer->notify();
+  }
   return true;
 }
 

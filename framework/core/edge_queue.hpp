@@ -16,9 +16,14 @@ class EdgeQueue {
   /// `bounded` false: lossless and unlimited (deterministic scheduler).
   EdgeQueue(QueuePolicy policy, size_t depth, bool bounded);
 
-  /// Producer side. Block policy waits for room unless `abort` becomes true.
-  void push(Packet p, const std::atomic<bool>& abort);
+  /// Producer side. Block policy waits for room unless `abort` becomes true; with `may_block`
+  /// false (a pool worker, which checked for room before firing) it goes over the depth
+  /// instead, so a burst never holds a worker that the consumer may need.
+  void push(Packet p, const std::atomic<bool>& abort, bool may_block = true);
   void close();  ///< end of stream from the producer
+  /// The consumer has ended and will never read again: what is queued and what comes is
+  /// dropped, and a producer waiting for room goes on.
+  void abandon();
   void wake_producer() { space_.notify(); }
 
   /// Consumer side.
@@ -30,7 +35,12 @@ class EdgeQueue {
   /// Readable from any thread (the supervisor's watchdog), without the queue's lock.
   size_t size() const { return depth_.load(std::memory_order_relaxed); }
   size_t capacity() const { return capacity_.load(std::memory_order_relaxed); }
+  /// A producer would wait here: a bounded Block queue at its depth.
+  bool full() const {
+    return blocks_ && size() >= limit_ && !abandoned_.load(std::memory_order_relaxed);
+  }
 
+  Notifier* producer = nullptr;  ///< a pool producer's notifier, woken when room appears
   Notifier* consumer = nullptr;  ///< woken on push and close
   std::atomic<int64_t> blocked_since{0};  ///< producer waiting for room since (0: not)
   std::atomic<uint64_t> delivered{0}, dropped{0};
@@ -41,10 +51,13 @@ class EdgeQueue {
   std::mutex m_;
   std::vector<Packet> ring_;
   size_t head_ = 0, count_ = 0;
-  size_t cap_;
+  size_t cap_;    ///< ring size
+  size_t limit_;  ///< the edge's depth (1 for keep-latest); unbounded queues grow past it
   QueuePolicy policy_;
   bool bounded_;
+  bool blocks_;
   bool closed_ = false;
+  std::atomic<bool> abandoned_{false};
   std::atomic<size_t> depth_{0}, capacity_{0};  ///< copies of count_ and cap_ for other threads
   Notifier space_;  ///< producer waits here for room
 };

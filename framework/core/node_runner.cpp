@@ -91,8 +91,15 @@ std::vector<ParamState> NodeRunner::current_params() const {
 
 void NodeRunner::emit(int output, Packet p) {
   auto& queues = outputs[output];
-  for (size_t i = 0; i + 1 < queues.size(); ++i) queues[i]->push(p, shared.abort);
-  if (!queues.empty()) queues.back()->push(std::move(p), shared.abort);
+  for (size_t i = 0; i + 1 < queues.size(); ++i) queues[i]->push(p, shared.abort, may_block);
+  if (!queues.empty()) queues.back()->push(std::move(p), shared.abort, may_block);
+}
+
+bool NodeRunner::outputs_have_room() const {
+  for (const auto& port : outputs)
+    for (const EdgeQueue* q : port)
+      if (q->full()) return false;
+  return true;
 }
 
 void NodeRunner::sleep_until(int64_t t) {
@@ -105,8 +112,9 @@ void NodeRunner::sleep_until(int64_t t) {
 }
 
 void NodeRunner::finish() {
-  if (done) return;
-  done = true;
+  if (done.exchange(true)) return;
+  for (EdgeQueue* q : inputs)
+    if (q) q->abandon();
   for (auto& port : outputs)
     for (EdgeQueue* q : port) q->close();
 }

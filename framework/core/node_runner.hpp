@@ -32,6 +32,8 @@ struct RunShared {
   std::atomic<bool> abort{false};     ///< everything ends now (failure, second stop request)
   std::atomic<size_t> trace_count{0};
   Notifier stop_wake;                 ///< wakes sources sleeping in sleep_until
+  int workers = 0;                    ///< RunOptions::workers
+  std::vector<std::string> thread_names;  ///< real-time: per worker index, for traces
   std::mutex wakers_mutex;
   std::vector<Notifier*> wakers;      ///< every worker's notifier, woken on stop and abort
   std::vector<EdgeQueue*> queues;     ///< woken on abort, so that blocked producers give up
@@ -57,8 +59,13 @@ class NodeRunner {
   std::vector<EdgeQueue*> inputs;                ///< per input port; null when unconnected
   std::vector<std::vector<EdgeQueue*>> outputs;  ///< per output port
   bool is_source = false;
-  bool done = false;  ///< will never run again; outputs closed
-  int thread = 0;     ///< worker index, for traces
+  std::atomic<bool> done{false};  ///< will never run again; outputs closed
+  int thread = 0;     ///< worker index, for traces (a pool node: the worker of its last call)
+  /// Pool nodes: a worker holds the node while it fires it, so process() never runs twice at
+  /// once; and the node's pushes never wait (it fires only when outputs_have_room()).
+  std::atomic<bool> claimed{false};
+  bool may_block = true;
+  bool outputs_have_room() const;
 
   Spec& spec;      ///< this run's declaration (its bound fields point into gn.node)
   LatencyHistogram durations;  ///< process() times

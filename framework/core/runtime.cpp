@@ -170,6 +170,7 @@ RunSession::RunSession(Graph& graph, const RunOptions& options, std::atomic<int>
   shared_.tracing = !options.trace_path.empty();
   shared_.trace_limit = options.trace_limit;
   shared_.spin_ns = static_cast<int64_t>(options.spin_us) * 1000;
+  shared_.workers = options.workers;
 }
 
 RunSession::~RunSession() { stop(); }
@@ -333,7 +334,7 @@ RunResult RunSession::result(double wall_s) {
   }
   if (!options_.trace_path.empty()) {
     try {
-      write_trace(options_.trace_path, runners_);
+      write_trace(options_.trace_path, runners_, shared_.thread_names);
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
     }

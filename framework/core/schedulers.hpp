@@ -16,10 +16,13 @@ using Runners = std::vector<std::unique_ptr<NodeRunner>>;
 bool deterministic_round(const std::vector<NodeRunner*>& sources,
                          const std::vector<NodeRunner*>& others, RunShared& shared);
 
-/// Sources on threads of their own, other nodes on worker threads (one per node, or shared by
-/// nodes that name the same `thread:`), bounded queues with each edge's policy.
+/// Sources, nodes that ask for it (Spec::own_thread()) and nodes that name a `thread:` on threads
+/// of their own (one per source or node, one per name); every other node on a pool of
+/// `shared.workers` threads (one per core by default; -1: a thread per node instead). Bounded
+/// queues with each edge's policy.
 void run_realtime(Runners& runners, RunShared& shared);
 
-void write_trace(const std::string& path, const Runners& runners);
+void write_trace(const std::string& path, const Runners& runners,
+                 const std::vector<std::string>& thread_names);
 
 }  // namespace tether::detail

@@ -1,5 +1,6 @@
 // Chrome trace-event JSON (chrome://tracing, Perfetto): one complete event per process() call.
 #include <fstream>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -16,7 +17,8 @@ static std::string json_escape(const std::string& s) {
   return out;
 }
 
-void write_trace(const std::string& path, const Runners& runners) {
+void write_trace(const std::string& path, const Runners& runners,
+                 const std::vector<std::string>& thread_names) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot write trace file '" + path + "'");
   int64_t t0 = INT64_MAX;
@@ -38,11 +40,16 @@ void write_trace(const std::string& path, const Runners& runners) {
       threads.insert(e.thread);
     }
   }
-  for (const auto& r : runners) {
-    if (!threads.count(r->thread)) continue;
-    threads.erase(r->thread);
+  // Threads by the scheduler's names (a source, a named thread, a pool worker), else by a node
+  // that ran on them.
+  std::map<int, std::string> names;
+  for (int t : threads)
+    if (t >= 0 && static_cast<size_t>(t) < thread_names.size()) names[t] = thread_names[t];
+  for (const auto& r : runners)
+    if (threads.count(r->thread) && !names.count(r->thread)) names[r->thread] = r->gn.desc.name;
+  for (const auto& [tid, name] : names) {
     f << (first ? "" : ",\n") << "{\"name\":\"thread_name\",\"ph\":\"M\",\"pid\":1,\"tid\":"
-      << r->thread << ",\"args\":{\"name\":\"" << json_escape(r->gn.desc.name) << "\"}}";
+      << tid << ",\"args\":{\"name\":\"" << json_escape(name) << "\"}}";
     first = false;
   }
   f << "\n]}\n";

@@ -1,10 +1,12 @@
-// `tether bench chain`: a source, N pass-through nodes and a sink, once in one thread and once
-// with every hop between two threads. Prints a JSON line last.
+// `tether bench chain`: a source, N pass-through nodes and a sink: in one thread, with every
+// hop between two threads (a thread per node), and on the default worker pool (the source on
+// its own thread, the rest on one worker per core). Prints a JSON line last.
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <iostream>
+#include <thread>
 
 #include "bench_nodes.hpp"
 #include "tether/cli.hpp"
@@ -38,7 +40,10 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
-ChainRun run_chain(const ChainArgs& a, bool threaded, int64_t messages, int in_flight) {
+// workers: RunOptions::workers of a real-time run (-1 a thread per node, 0 the pool); threaded
+// false: the deterministic scheduler.
+ChainRun run_chain(const ChainArgs& a, bool threaded, int64_t messages, int in_flight,
+                   int workers = -1) {
   GraphDesc desc;
   auto& src = desc.add_node("source", "bench_source");
   src.params["messages"] = tether::ConfigValue(messages);
@@ -72,6 +77,7 @@ ChainRun run_chain(const ChainArgs& a, bool threaded, int64_t messages, int in_f
   RunOptions o;
   o.deterministic = !threaded;
   o.watchdog_s = 0;
+  o.workers = workers;
   Runtime rt(*g);
   RunResult r = rt.run(o);
   if (!r.ok) {
@@ -104,8 +110,8 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
   c->add_option("--repeats", a->repeats, "runs per mode; medians are reported")->capture_default_str()->check(CLI::Range(1, 100));
   c->callback([a] {
     load_plugins();
-    std::vector<double> inline_rate, threaded_rate;
-    std::vector<int64_t> inline_hops, threaded_hops;
+    std::vector<double> inline_rate, threaded_rate, pool_rate;
+    std::vector<int64_t> inline_hops, threaded_hops, pool_hops;
     for (int k = 0; k < a->repeats; ++k) {
       spdlog::info("bench chain: repeat {}/{}", k + 1, a->repeats);
       ChainRun in = run_chain(*a, false, a->messages, 0);
@@ -116,6 +122,10 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
       // Latency: one message in flight, so a hop measures the hand-over, not queueing.
       ChainRun paced = run_chain(*a, true, std::min(a->messages, a->latency_messages), 1);
       threaded_hops.insert(threaded_hops.end(), paced.hops.begin(), paced.hops.end());
+      ChainRun pool = run_chain(*a, true, a->messages, 0, 0);
+      pool_rate.push_back(pool.msgs_per_s);
+      ChainRun pool_paced = run_chain(*a, true, std::min(a->messages, a->latency_messages), 1, 0);
+      pool_hops.insert(pool_hops.end(), pool_paced.hops.begin(), pool_paced.hops.end());
     }
     nlohmann::ordered_json j;
     j["nodes"] = a->nodes;
@@ -127,6 +137,10 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
     j["threaded_msgs_per_s"] = median(threaded_rate);
     j["threaded_hop_p50_us"] = percentile_us(threaded_hops, 0.5);
     j["threaded_hop_p99_us"] = percentile_us(threaded_hops, 0.99);
+    j["pool_msgs_per_s"] = median(pool_rate);
+    j["pool_hop_p50_us"] = percentile_us(pool_hops, 0.5);
+    j["pool_hop_p99_us"] = percentile_us(pool_hops, 0.99);
+    j["pool_workers"] = static_cast<int>(std::thread::hardware_concurrency());
     std::cout << j.dump() << std::endl;
   });
 });

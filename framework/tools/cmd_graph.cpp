@@ -49,6 +49,11 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
   c->add_option("--trace", opts->trace_path, "write a Chrome trace-event JSON file");
   c->add_option("--watchdog", opts->watchdog_s, "report a node stuck this many seconds (0: off)")
       ->capture_default_str();
+  c->add_option("--workers", opts->workers,
+                "real-time: threads of the pool shared by nodes without a thread of their own "
+                "(0: one per core; -1: a thread per node)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1, 1024));
   c->callback([=] {
     auto g = load_or_exit(*args);
     Runtime rt(*g);

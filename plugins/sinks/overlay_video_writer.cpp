@@ -16,6 +16,7 @@ class OverlayVideoWriter : public Node {
  public:
   void declare(Spec& s) override {
     s.doc("Draws the target (box, face, search window, truth) on frames and writes a video.");
+    s.own_thread();  // encodes and writes video: long calls that wait on the disk
     image_ = s.input<Image>("image", "frame (bgr8 or mono8)");
     target_ = s.input<Target>("target", "target of the same frame (synchronised by stamp)");
     window_ = s.input<Window>("window", "search window, drawn dashed-blue").latest().optional();

@@ -1,7 +1,7 @@
 tether_add_test(framework_test
   SOURCES test_nodes.cpp params_test.cpp packet_test.cpp graph_loader_test.cpp bad_graphs_test.cpp
           runtime_test.cpp lifecycle_test.cpp dynamic_params_test.cpp harness_test.cpp
-          histogram_test.cpp graph_scale_test.cpp
+          histogram_test.cpp graph_scale_test.cpp worker_pool_test.cpp
   LIBRARIES spdlog::spdlog)
 target_include_directories(framework_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(framework_test tether_core_nodes)

@@ -109,7 +109,8 @@ edges:
   auto v = values(*g);
   ASSERT_EQ(v.size(), 10u);
   for (int k = 0; k < 10; ++k) EXPECT_EQ(v[k], 2 * k * 1000 + k);
-  EXPECT_EQ(r.edges[0].dropped, 9u);  // a's odd messages (the last one is left at the end)
+  // a's odd messages, and its last one, dropped when the join ends with b's stream.
+  EXPECT_EQ(r.edges[0].dropped, 10u);
 }
 
 TEST_P(BothSchedulers, ApproximateSyncPairsStampsWithinTolerance) {

@@ -27,6 +27,10 @@ struct RunOptions {
   std::string trace_path;      ///< Chrome trace-event JSON, when set
   size_t trace_limit = 2'000'000;
   int spin_us = 50;  ///< real-time: how long an idle worker spins before sleeping
+  /// Real-time: threads of the pool that runs every node without a thread of its own (not a
+  /// source, no `thread:` in the graph file, no Spec::own_thread()). 0: one per core; -1: no
+  /// pool, a thread for every node.
+  int workers = 0;
   std::vector<ScriptedParamChange> param_changes;  ///< deterministic runs only
 };
 

@@ -104,6 +104,10 @@ class Spec {
   /// One-line description shown by `tether plugins` and `tether inspect`.
   void doc(std::string text) { doc_ = std::move(text); }
 
+  /// Real-time runs: this node waits on something outside the graph inside process() (a
+  /// disk, a device), so it gets a thread of its own instead of a worker of the shared pool.
+  void own_thread() { own_thread_ = true; }
+
   template <class T>
   InputDecl<T> input(std::string name, std::string doc) {
     check_new_port(inputs_, name, "input");
@@ -177,6 +181,7 @@ class Spec {
   SyncPolicy sync_policy() const { return sync_; }
   int64_t sync_tolerance_ns() const { return tolerance_ns_; }
   bool is_source() const { return inputs_.empty(); }
+  bool wants_own_thread() const { return own_thread_; }
   /// Runtime side: the configuration is only read during declare().
   void clear_config() { configured_ = nullptr; }
 
@@ -193,6 +198,7 @@ class Spec {
   std::deque<ParamSpec> params_;
   SyncPolicy sync_ = SyncPolicy::Exact;
   int64_t tolerance_ns_ = 0;
+  bool own_thread_ = false;
 };
 
 template <>

@@ -25,6 +25,7 @@ class McapRecorder : public Node {
 
   void declare(Spec& s) override {
     s.doc("Records its inputs (any recordable type) to an MCAP log readable by Foxglove.");
+    s.own_thread();  // waits on the disk (a write and a flush per message)
     // The inputs follow the configured topics: one per listed topic.
     topics_ = parse_topics(s.config<std::string>("topics", ""));
     const int inputs = topics_.empty() ? kDefaultInputs : static_cast<int>(topics_.size());
