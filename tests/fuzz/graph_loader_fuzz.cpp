@@ -57,8 +57,8 @@ bool may_reach_proc(const std::vector<File>& files) {
     if (f.text.find("proc") != std::string::npos) return true;
     if (f.text.find('\\') == std::string::npos) continue;
     try {
-      for (const YAML::Node& doc : YAML::LoadAll(f.text))
-        if (any_scalar_contains(doc, "proc")) return true;
+      // Load, not LoadAll: the loader reads one document, and LoadAll can loop for ever.
+      if (any_scalar_contains(YAML::Load(f.text), "proc")) return true;
     } catch (...) {
     }
   }
