@@ -2,7 +2,10 @@
 # Sanitizer builds: AddressSanitizer + UndefinedBehaviorSanitizer running the whole CTest suite,
 # and ThreadSanitizer running the tests whose nodes run on several threads (the runtime and
 # schedulers, fault injection, recording). Each build has its own folder beside `build`.
-# Usage: scripts/check-sanitizers.sh [asan|tsan|all]
+# Usage: scripts/check-sanitizers.sh [asan|tsan|all|ci]
+#   ci: what .ci/run calls, to stay well inside CI's time: ASan+UBSan over the test programs of
+#   the runtime, the fault tests, the MCAP reader/writer/player, the track and OTB readers and
+#   the fuzz replays (built alone, not the whole tree), then the TSan part as in `all`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 which=${1:-all}
@@ -23,6 +26,33 @@ if [ "$which" = asan ] || [ "$which" = all ]; then
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:halt_on_error=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j "$jobs" --timeout 900
+fi
+
+if [ "$which" = ci ]; then
+  echo "== address,undefined: runtime, faults, recording, readers, fuzz replays (build-asan)"
+  configure build-asan address,undefined
+  asan_tests=(framework_test plugin_loader_test faults_test node_faults_test sink_faults_test
+              record_file_test record_codec_test record_mcap_limits_test record_graph_test
+              record_inputs_test record_crash_test fit_track_readers_test fit_track_log_test
+              otb_sequence_test)
+  fuzz_replays=(graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader)
+  cmake --build build-asan -j "$jobs" --target "${asan_tests[@]}" \
+    $(printf 'fuzz_%s_replay ' "${fuzz_replays[@]}") fault_child record_crash_child \
+    tether_core_nodes tether_record tether_sinks tether_control
+  export TETHER_PLUGIN_PATH=$PWD/build-asan/lib/tether
+  export ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:halt_on_error=1
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  for t in "${asan_tests[@]}"; do
+    echo "-- $t"
+    build-asan/tests/"$t" --gtest_brief=1
+  done
+  for f in "${fuzz_replays[@]}"; do
+    echo "-- fuzz_${f}_replay"
+    build-asan/tests/fuzz_"$f"_replay tests/fuzz/corpus/"$f" tests/fuzz/regressions/"$f"
+  done
+  unset TETHER_PLUGIN_PATH ASAN_OPTIONS UBSAN_OPTIONS
+  echo "address,undefined: ${#asan_tests[@]} test programs and ${#fuzz_replays[@]} fuzz replays clean"
+  which=tsan
 fi
 
 if [ "$which" = tsan ] || [ "$which" = all ]; then
