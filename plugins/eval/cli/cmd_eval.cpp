@@ -11,13 +11,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <set>
 #include <thread>
 
@@ -261,6 +262,13 @@ Tracked run_graph(const Args& a, const Sequence& seq, const RunPlan& plan,
 
 Tracked run_baseline(const std::string& name, const Sequence& seq, const RunPlan& plan,
                      const std::string& label) {
+  // Runs of trackers that draw from rand() take turns, each from rand()'s default seed.
+  static std::mutex rand_turn;
+  std::unique_lock<std::mutex> turn(rand_turn, std::defer_lock);
+  if (draws_from_process_rand(name)) {
+    turn.lock();
+    std::srand(1);
+  }
   Tracked run;
   auto tracker = make_baseline(name);
   cv::Rect2d box = plan.init;
@@ -524,6 +532,10 @@ void eval(const Args& a) {
                        [](const auto& x, const auto& y) { return x.runs.size() < y.runs.size(); })
           ->runs.size(),
       trackers.size(), jobs.size(), workers);
+  // Each run on one core, from OpenCV's default random state (rand() users: run_baseline), so
+  // that a run's result does not depend on which worker made it or what ran there before, and
+  // the workers, not OpenCV's own threads, use the cores.
+  cv::setNumThreads(1);
   std::vector<Tracked> tracked(jobs.size());
   std::vector<std::exception_ptr> errors(jobs.size());
   std::atomic<size_t> next{0}, done{0};
@@ -534,6 +546,7 @@ void eval(const Args& a) {
       const Sequence& seq = seqs[job.sequence];
       const RunPlan& plan = seq.runs[job.plan];
       try {
+        cv::theRNG() = cv::RNG();
         // The graph's recordings are of each sequence's first run only.
         tracked[j] =
             job.tracker == 0

@@ -51,6 +51,10 @@ const std::vector<std::string>& baseline_names() {
   return names;
 }
 
+bool draws_from_process_rand(const std::string& name) {
+  return name == "mil" || name == "boosting" || name == "tld";
+}
+
 std::unique_ptr<BaselineTracker> make_baseline(const std::string& name) {
   if (name == "kcf") return std::make_unique<Modern>(cv::TrackerKCF::create());
   if (name == "csrt") return std::make_unique<Modern>(cv::TrackerCSRT::create());

@@ -23,4 +23,9 @@ const std::vector<std::string>& baseline_names();
 /// Throws std::invalid_argument listing the accepted names for an unknown one.
 std::unique_ptr<BaselineTracker> make_baseline(const std::string& name);
 
+/// True for the trackers that draw from C's process-wide rand() (MIL's and Boosting's random
+/// Haar features, TLD's): a run of one gives the same result only when it starts from the same
+/// seed and no other such run draws meanwhile.
+bool draws_from_process_rand(const std::string& name);
+
 }  // namespace tether::eval
