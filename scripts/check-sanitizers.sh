@@ -32,9 +32,9 @@ if [ "$which" = ci ]; then
   echo "== address,undefined: runtime, faults, recording, readers, fuzz replays (build-asan)"
   configure build-asan address,undefined
   asan_tests=(framework_test plugin_loader_test faults_test node_faults_test sink_faults_test
-              record_file_test record_codec_test record_mcap_limits_test record_graph_test
-              record_inputs_test record_crash_test fit_track_readers_test fit_track_log_test
-              otb_sequence_test)
+              record_file_test record_codec_test record_graph_test record_inputs_test
+              record_crash_test fit_track_readers_test fit_track_log_test otb_sequence_test)
+  # (record_mcap_limits_test also runs the CLI, whose build is most of the tree: not here.)
   fuzz_replays=(graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader)
   cmake --build build-asan -j "$jobs" --target "${asan_tests[@]}" \
     $(printf 'fuzz_%s_replay ' "${fuzz_replays[@]}") fault_child record_crash_child \

@@ -164,7 +164,7 @@ def main():
         if outcome != "ok":
             findings.append({"kind": kind, "outcome": outcome, "exit": rc, "cmd": " ".join(cmd),
                              "stderr": text.strip().splitlines()[-1:] if text.strip() else []})
-            if a.keep:
+            if a.keep and os.path.exists(path):
                 os.makedirs(a.keep, exist_ok=True)
                 shutil.copy(path, os.path.join(a.keep, f"{kind}_{len(findings)}_{os.path.basename(path)}"))
 
@@ -263,7 +263,11 @@ def main():
         sig = rng.choice([signal.SIGINT, signal.SIGTERM])
         p = subprocess.Popen([tether, "-q", "run", live], stdout=subprocess.DEVNULL,
                              stderr=subprocess.PIPE, cwd=ROOT)
-        time.sleep(rng.uniform(0.5, 2.5))
+        # Interrupt a running graph: once its log exists (start-up done), at a random moment.
+        deadline = time.monotonic() + TIME_LIMIT_S
+        while not os.path.exists(path) and p.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        time.sleep(rng.uniform(0.2, 2.0))
         p.send_signal(sig)
         try:
             _, err = p.communicate(timeout=TIME_LIMIT_S)

@@ -152,7 +152,9 @@ TEST_P(NodeFaults, RunFailsNamingNodeAndPhaseAndStopsWhatStarted) {
   } else {
     // The first five were forwarded before the throw; the failure abandons queued ones.
     EXPECT_LE(msgs.size(), 5u);
-    if (c.deterministic) EXPECT_EQ(msgs.size(), 5u);
+    if (c.deterministic) {
+      EXPECT_EQ(msgs.size(), 5u);
+    }
   }
 }
 

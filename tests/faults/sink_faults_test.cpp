@@ -221,7 +221,11 @@ TEST(SinkFaults, AFullDiskEndsTheRunWithAClearErrorAndKeepsWhatWasWritten) {
 // A source stuck inside process() (a driver blocked in a read, deaf to stop requests): the
 // watchdog names it, recording goes on up to it, and a third Ctrl-C ends the process.
 TEST(SinkFaults, AHangingSourceIsNamedByTheWatchdogAndThreeSigintsEndTheProcess) {
-  Child c = spawn("hang", "hang");
+  // The third SIGINT leaves on purpose with threads running; under ThreadSanitizer that is
+  // not a leak to report.
+  const char* tsan = std::getenv("TSAN_OPTIONS");
+  Child c = spawn("hang", "hang",
+                  {"TSAN_OPTIONS=" + std::string(tsan ? tsan : "") + " report_thread_leaks=0"});
   ASSERT_GT(c.pid, 0);
   ASSERT_TRUE(wait_for_messages(c, 20));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);

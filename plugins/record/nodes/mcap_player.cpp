@@ -140,8 +140,9 @@ class McapPlayer : public Node {
                              " messages up to byte " + std::to_string(st.readable_bytes) + " of " +
                              std::to_string(st.file_size);
     if (st.intact_messages >= read) {
-      spdlog::warn("mcap_player: '{}': {}; the data section CRC matches, replaying all {}", path_,
-                   what, read);
+      spdlog::warn("mcap_player: '{}': {}; a matching CRC vouches for every message read "
+                   "(before the damage), replaying all {}",
+                   path_, what, read);
       return read;
     }
     if (replay_unverified_) {
