@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libzstd-dev liblz4-dev util-linux
   gstreamer1.0-tools gstreamer1.0-plugins-base python3-statsmodels
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
