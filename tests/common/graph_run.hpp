@@ -3,6 +3,7 @@
 // whose error is the diagnostics, so tests check both the same way.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,28 @@ inline tether::RunResult run_graph_file(const std::string& path,
     return r;
   }
   return run_deterministic(g);
+}
+
+/// For child processes of crash and fault tests: the graph run in real time as `tether run`
+/// runs it (SIGINT/SIGTERM handled), plugins from the default places or else `plugin_dir`.
+/// Errors go to stderr ("run failed: ..."); returns the run's exit code (2: did not build).
+inline int run_interruptible(const tether::GraphDesc& g, const tether::RunOptions& options,
+                             const std::string& plugin_dir) {
+  auto& reg = tether::PluginRegistry::global();
+  reg.load_default();
+  if (!reg.find("mcap_recorder")) reg.load_directory(plugin_dir);
+  tether::Diagnostics d;
+  auto graph = tether::build_graph(g, reg, d);
+  if (!graph) {
+    std::fprintf(stderr, "%s\n", d.format().c_str());
+    return 2;
+  }
+  tether::Runtime rt(*graph);
+  tether::install_signal_handlers(&rt);
+  const tether::RunResult r = rt.run(options);
+  tether::install_signal_handlers(nullptr);
+  if (!r.ok) std::fprintf(stderr, "run failed: %s\n", r.error.c_str());
+  return r.exit_code();
 }
 
 }  // namespace tether_test

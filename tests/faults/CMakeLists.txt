@@ -6,6 +6,7 @@ add_dependencies(faults_test tether_core_nodes)
 # sink's files stay readable (MCAP, target CSV, command log).
 add_executable(fault_child fault_child.cpp)
 target_link_libraries(fault_child PRIVATE tether::tether tether::msgs)
+target_include_directories(fault_child PRIVATE ${TETHER_TEST_COMMON_DIR})
 target_compile_definitions(fault_child PRIVATE TETHER_PLUGIN_DIR="${TETHER_PLUGIN_OUTPUT_DIR}")
 set_target_properties(fault_child PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 tether_add_test(sink_faults_test SOURCES sink_faults_test.cpp LIBRARIES tether_mcap)

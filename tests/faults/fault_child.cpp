@@ -19,11 +19,10 @@
 #include <string>
 #include <thread>
 
-#include <tether/graph.hpp>
 #include <tether/plugin.hpp>
-#include <tether/registry.hpp>
-#include <tether/runtime.hpp>
 #include <tether/types.hpp>
+
+#include "graph_run.hpp"
 
 namespace {
 
@@ -98,10 +97,6 @@ int main(int argc, char** argv) {
   }
   const bool buffered = std::getenv("BUFFERED") && std::string(std::getenv("BUFFERED")) == "1";
 
-  auto& reg = tether::PluginRegistry::global();
-  reg.load_default();
-  if (!reg.find("mcap_recorder")) reg.load_directory(TETHER_PLUGIN_DIR);
-  tether::Diagnostics d;
   tether::GraphDesc g;
   g.add_node("src", "f_paced_targets");
   g.add_node("rec", "mcap_recorder").params["path"] = tether::ConfigValue(dir + "/run.mcap");
@@ -115,17 +110,7 @@ int main(int argc, char** argv) {
   g.add_edge("src.target", "csv.target");
   g.add_edge("src.target", "cmd.target");
   g.add_edge("cmd.velocity", "log.command");
-  auto graph = tether::build_graph(g, reg, d);
-  if (!graph) {
-    std::fprintf(stderr, "%s\n", d.format().c_str());
-    return 2;
-  }
-  tether::Runtime rt(*graph);
-  tether::install_signal_handlers(&rt);
   tether::RunOptions o;
   o.watchdog_s = 0.5;
-  tether::RunResult r = rt.run(o);
-  tether::install_signal_handlers(nullptr);
-  if (!r.ok) std::fprintf(stderr, "run failed: %s\n", r.error.c_str());
-  return r.exit_code();
+  return tether_test::run_interruptible(g, o, TETHER_PLUGIN_DIR);
 }

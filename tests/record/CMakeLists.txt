@@ -19,6 +19,7 @@ add_dependencies(record_inputs_test tether_record)
 # Crash safety: a child process that records until it is killed or interrupted.
 add_executable(record_crash_child crash_child.cpp)
 target_link_libraries(record_crash_child PRIVATE tether::tether tether_mcap)
+target_include_directories(record_crash_child PRIVATE ${TETHER_TEST_COMMON_DIR})
 target_compile_definitions(record_crash_child PRIVATE TETHER_PLUGIN_DIR="${TETHER_PLUGIN_OUTPUT_DIR}")
 set_target_properties(record_crash_child PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 tether_add_test(record_crash_test SOURCES crash_safety_test.cpp LIBRARIES tether_mcap)

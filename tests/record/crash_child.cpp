@@ -7,11 +7,10 @@
 #include <string>
 #include <thread>
 
-#include <tether/graph.hpp>
 #include <tether/plugin.hpp>
-#include <tether/registry.hpp>
-#include <tether/runtime.hpp>
 #include <tether/types.hpp>
+
+#include "graph_run.hpp"
 
 #include "mcap_writer.hpp"
 #include "packet_codec.hpp"
@@ -71,24 +70,10 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
-  auto& reg = tether::PluginRegistry::global();
-  reg.load_default();
-  if (!reg.find("mcap_recorder")) reg.load_directory(TETHER_PLUGIN_DIR);
-  tether::Diagnostics d;
   tether::GraphDesc g;
   g.add_node("src", "rt_paced_targets");
   g.add_node("rec", "mcap_recorder").params["path"] = tether::ConfigValue(path);
   g.nodes.back().params["topics"] = tether::ConfigValue("/target");
   g.add_edge("src.target", "rec.in0");
-  auto graph = tether::build_graph(g, reg, d);
-  if (!graph) {
-    std::fprintf(stderr, "%s\n", d.format().c_str());
-    return 2;
-  }
-  tether::Runtime rt(*graph);
-  tether::install_signal_handlers(&rt);
-  tether::RunResult r = rt.run(tether::RunOptions{});
-  tether::install_signal_handlers(nullptr);
-  if (!r.ok) std::fprintf(stderr, "%s\n", r.error.c_str());
-  return r.exit_code();
+  return tether_test::run_interruptible(g, tether::RunOptions{}, TETHER_PLUGIN_DIR);
 }
