@@ -58,7 +58,7 @@ class EdgeQueue {
   bool blocks_;
   bool closed_ = false;
   std::atomic<bool> abandoned_{false};
-  std::atomic<size_t> depth_{0}, capacity_{0};  ///< copies of count_ and cap_ for other threads
+  std::atomic<size_t> depth_{0}, capacity_{0};  ///< copies of count_ and limit_ for other threads
   Notifier space_;  ///< producer waits here for room
 };
 
