@@ -45,6 +45,11 @@ for t in "${targets[@]}"; do
       "tests/fuzz/corpus/$t" "tests/fuzz/regressions/$t" >"$dir/fuzz/$t.log" 2>&1; then
     failed+=("$t")
     echo "   FOUND a crash, hang or OOM: $dir/fuzz/$t.log, input in $dir/fuzz/artifacts/$t/"
+    # CI keeps only this output: show the report and the input itself.
+    grep -m1 -A24 -E '^==[0-9]+==|^ALARM|^SUMMARY|out-of-memory' "$dir/fuzz/$t.log" | sed 's/^/   | /' || true
+    for a in "$dir/fuzz/artifacts/$t"/*; do
+      [ -f "$a" ] && { echo "   input $a (base64):"; base64 -w 96 "$a" | head -40 | sed 's/^/   | /'; }
+    done
   fi
   grep -E '^stat::(number_of_executed_units|new_units_added|peak_rss_mb)' "$dir/fuzz/$t.log" |
     sed 's/^stat::/   /' || true

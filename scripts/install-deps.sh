@@ -9,6 +9,7 @@ packages=(
   libzstd-dev liblz4-dev util-linux
   gstreamer1.0-tools gstreamer1.0-plugins-base python3-statsmodels
   clang libclang-rt-14-dev
+  libtorch-dev
 )
 missing=()
 for p in "${packages[@]}"; do

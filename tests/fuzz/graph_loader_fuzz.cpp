@@ -34,15 +34,18 @@ std::string file_name(const std::string& s) {
   return n.empty() || n[0] == '.' ? "" : n;
 }
 
-bool any_scalar_contains(const YAML::Node& n, const std::string& what, int depth = 0) {
-  if (depth > 64) return true;
+// Aliases make a small text a tree of exponential size (nested anchors), so the walk has a
+// budget of nodes; when it runs out the input counts as reaching /proc and is skipped.
+bool any_scalar_contains(const YAML::Node& n, const std::string& what, long& budget,
+                         int depth = 0) {
+  if (--budget < 0 || depth > 64) return true;
   if (n.IsScalar()) return n.Scalar().find(what) != std::string::npos;
   for (const auto& e : n) {
     if (n.IsMap()) {
-      if (any_scalar_contains(e.first, what, depth + 1) ||
-          any_scalar_contains(e.second, what, depth + 1))
+      if (any_scalar_contains(e.first, what, budget, depth + 1) ||
+          any_scalar_contains(e.second, what, budget, depth + 1))
         return true;
-    } else if (any_scalar_contains(e, what, depth + 1)) {
+    } else if (any_scalar_contains(e, what, budget, depth + 1)) {
       return true;
     }
   }
@@ -58,7 +61,8 @@ bool may_reach_proc(const std::vector<File>& files) {
     if (f.text.find('\\') == std::string::npos) continue;
     try {
       // Load, not LoadAll: the loader reads one document, and LoadAll can loop for ever.
-      if (any_scalar_contains(YAML::Load(f.text), "proc")) return true;
+      long budget = 100000;
+      if (any_scalar_contains(YAML::Load(f.text), "proc", budget)) return true;
     } catch (...) {
     }
   }
