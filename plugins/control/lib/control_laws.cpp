@@ -28,11 +28,15 @@ double PdController::update(double x, double T) {
 
 double PiController::update(double e, double T) {
   if (ki_ != 0) {
+    const double held = integral_;
     integral_ += e * std::max(T, 0.0);
     const double bound = limit_ / std::abs(ki_);
     integral_ = std::clamp(integral_, -bound, bound);
+    // Integrating further into saturation only stores windup to unwind later.
+    const double u = kp_ * e + ki_ * integral_;
+    if ((u > hi_ && ki_ * e > 0) || (u < lo_ && ki_ * e < 0)) integral_ = held;
   }
-  return kp_ * e + ki_ * integral_;
+  return std::clamp(kp_ * e + ki_ * integral_, lo_, hi_);
 }
 
 namespace {
@@ -91,6 +95,8 @@ GainsFile GainsFile::load_yaml(const std::string& path) {
   pd("tilt", g.tilt);
   pi("rotation", g.rotation);
   pi("speed", g.speed);
+  pi("distance", g.distance);
+  pi("column", g.column);
   return g;
 }
 
@@ -111,6 +117,8 @@ void GainsFile::save_yaml(const std::string& path) const {
   pd("tilt", tilt);
   pi("rotation", rotation);
   pi("speed", speed);
+  pi("distance", distance);
+  pi("column", column);
   e << YAML::EndMap;
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write gains file");

@@ -2,6 +2,7 @@
 // for the base, and speed/acceleration limits. Pure math, shared with `tether fit gains`.
 #pragma once
 
+#include <limits>
 #include <string>
 
 namespace tether::control {
@@ -62,19 +63,28 @@ class PiController {
   void set_gains(double kp, double ki, double integral_limit) {
     kp_ = kp, ki_ = ki, limit_ = integral_limit;
   }
+  /// Conditional integration (a second anti-windup): while Kp e + Ki integral lies outside
+  /// [lo, hi] and e pushes it further out, the integral is held; update() returns the output
+  /// clamped to [lo, hi]. Unbounded by default.
+  void set_output_limits(double lo, double hi) { lo_ = lo, hi_ = hi; }
 
  private:
   double kp_, ki_, limit_;
+  double lo_ = -std::numeric_limits<double>::infinity();
+  double hi_ = std::numeric_limits<double>::infinity();
   double integral_ = 0;
 };
 
 /// The gains YAML written by `tether fit gains`:
-/// `pan: {kp, kd}`, `tilt: {kp, kd}`, `rotation: {kp, ki}`, `speed: {kp, ki}`.
+/// `pan: {kp, kd}`, `tilt: {kp, kd}`, `rotation: {kp, ki}`, `speed: {kp, ki}`; the stereo
+/// follower's PI loops (pi_follow) add `distance: {kp, ki}` and `column: {kp, ki}`.
 struct GainsFile {
   struct Pd { double kp = 0, kd = 0; bool present = false; };
   struct Pi { double kp = 0, ki = 0; bool present = false; };
   Pd pan, tilt;
   Pi rotation, speed;
+  Pi distance;  ///< (m/s)/m on depth - D
+  Pi column;    ///< (rad/s)/px on Xmid - x
 
   /// Throws std::runtime_error naming file, line and key for a missing file or bad value.
   static GainsFile load_yaml(const std::string& path);

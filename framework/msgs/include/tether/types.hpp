@@ -94,6 +94,32 @@ struct OdometryPose {
   double linear = 0, angular = 0;
 };
 
+/// What a person follower is doing (stereo follower, plugins/control follow_supervisor).
+enum class FollowMode : int {
+  Following = 0,    ///< target seen: PI on its depth and image column
+  Replicating = 1,  ///< target unseen: driving along its stored path
+  Searching = 2,    ///< at the path's end: turning on the spot
+  Stopped = 3,      ///< nothing found: following ended
+};
+
+/// The follower's mode and what it knows of the target, in the odometry frame.
+struct FollowerState {
+  FollowMode mode = FollowMode::Following;
+  bool target_visible = false;
+  double unseen_s = 0;         ///< time since the target was last seen, s
+  bool target_known = false;   ///< target_x/y hold a position
+  double target_x = 0, target_y = 0;  ///< last observed target position, m
+  int path_points = 0;         ///< points of the stored target path
+  int path_index = 0;          ///< replicating: the segment being driven
+  double searched_rad = 0;     ///< searching: angle turned so far
+};
+
+/// A planar path, oldest point first (m, in frame `frame_id`).
+struct Path2D {
+  std::vector<cv::Point2d> points;
+  std::string frame_id = "odom";
+};
+
 }  // namespace tether
 
 TETHER_MESSAGE_TYPE(tether::Image, "Image")
@@ -106,3 +132,5 @@ TETHER_MESSAGE_TYPE(tether::StateEstimate, "StateEstimate")
 TETHER_MESSAGE_TYPE(tether::VelocityCommand, "VelocityCommand")
 TETHER_MESSAGE_TYPE(tether::PanTiltCommand, "PanTiltCommand")
 TETHER_MESSAGE_TYPE(tether::OdometryPose, "OdometryPose")
+TETHER_MESSAGE_TYPE(tether::FollowerState, "FollowerState")
+TETHER_MESSAGE_TYPE(tether::Path2D, "Path2D")
