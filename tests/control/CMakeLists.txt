@@ -1,3 +1,6 @@
 tether_add_test(control_laws_test SOURCES control_laws_test.cpp LIBRARIES tether_control_laws)
 tether_add_test(control_nodes_test SOURCES control_nodes_test.cpp)
 tether_add_test(control_dynamic_test SOURCES control_dynamic_test.cpp)
+tether_add_test(navigation_test SOURCES navigation_test.cpp LIBRARIES tether_navigation)
+tether_add_test(follow_nodes_test SOURCES follow_nodes_test.cpp LIBRARIES tether_navigation)
+add_dependencies(follow_nodes_test tether_control)
