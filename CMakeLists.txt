@@ -69,5 +69,5 @@ endif()
 add_executable(tether_cli framework/tools/main.cpp)
 set_target_properties(tether_cli PROPERTIES OUTPUT_NAME tether)
 target_link_libraries(tether_cli PRIVATE tether::tether tether::msgs CLI11::CLI11 spdlog::spdlog
-  tether_tools_cli tether_colour_cli tether_eval_cli tether_fit_cli tether_record_cli)
+  tether_tools_cli tether_colour_cli tether_eval_cli tether_fit_cli tether_record_cli tether_stereo_cli)
 install(TARGETS tether_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -14,4 +14,6 @@ add_subdirectory(fit)       # lib: tether_fit_*; cli: fit (uses record, filters,
 add_subdirectory(record)    # lib: tether_mcap; nodes: mcap_recorder, mcap_player; cli: log
 add_subdirectory(sinks)     # nodes: overlay_video_writer, target_csv_writer
 add_subdirectory(sources)   # nodes: synthetic_person
+add_subdirectory(stereo)    # lib: tether_stereo; nodes: stereo_depth, stereo_camera, stereo_*_source;
+                            # cli: bench stereo
 add_subdirectory(video)     # lib: tether_otb; nodes: video_source, otb_source

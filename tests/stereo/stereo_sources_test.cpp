@@ -1,0 +1,173 @@
+// The stereo sources on files written here: numbered PNG pairs, a single pair, a
+// side-by-side video, a calibration applied on the way; and the errors of bad input.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <tether/testing.hpp>
+#include <tether/types.hpp>
+
+#include "scratch.hpp"
+#include "stereo_test_util.hpp"
+
+using namespace tether;
+using tether::testing::Harness;
+using tether_test::scratch_path;
+
+namespace {
+
+// Pair i: left and right textures that differ per frame, written as left_00i.png etc.
+void write_pairs(int first, int n, cv::Size size) {
+  for (int i = first; i < first + n; ++i) {
+    const StereoPair p = stereo_test::shifted_pair(size, 8, 400, 0.1);
+    cv::Mat l = p.left.pixels.clone(), r = p.right.pixels.clone();
+    l.row(0).setTo(cv::Scalar::all(i));  // the frame's number, to check the order
+    char ln[64], rn[64];
+    std::snprintf(ln, sizeof ln, "left_%03d.png", i);
+    std::snprintf(rn, sizeof rn, "right_%03d.png", i);
+    cv::imwrite(scratch_path(ln), l);
+    cv::imwrite(scratch_path(rn), r);
+  }
+}
+
+std::string run_error(Harness& h) {
+  h.run();
+  return h.error();
+}
+
+}  // namespace
+
+TEST(StereoImageSource, ReadsNumberedPairsInOrder) {
+  write_pairs(3, 4, {96, 64});
+  auto h = Harness::node("stereo_image_source",
+                         {{"left", scratch_path("left_%03d.png")}, {"right", scratch_path("right_%03d.png")},
+                          {"first_index", 4}, {"fx", 400.0}, {"baseline_m", 0.1}, {"fps", 10.0}});
+  ASSERT_TRUE(h.run()) << h.error();
+  const auto pairs = h.outputs<StereoPair>("pair");
+  ASSERT_EQ(pairs.size(), 3u);  // 4, 5, 6: until a file is missing
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    EXPECT_EQ(pairs[i]->left.pixels.size(), cv::Size(96, 64));
+    EXPECT_EQ(pairs[i]->left.pixels.at<cv::Vec3b>(0, 0)[0], 4 + i);
+    EXPECT_EQ(pairs[i]->left.camera.fx, 400);
+    EXPECT_EQ(pairs[i]->left.camera.cx, 47.5);
+    EXPECT_EQ(pairs[i]->baseline_m, 0.1);
+    EXPECT_EQ(pairs[i].stamp_ns, static_cast<int64_t>(i) * 100'000'000);
+  }
+}
+
+TEST(StereoImageSource, CountStopsEarlyAndAMissingFileBeforeItIsAnError) {
+  write_pairs(0, 3, {64, 48});
+  tether::testing::ParamMap ps{{"left", scratch_path("left_%03d.png")},
+                               {"right", scratch_path("right_%03d.png")}, {"fx", 400.0},
+                               {"baseline_m", 0.1}, {"count", 2}};
+  auto h = Harness::node("stereo_image_source", ps);
+  ASSERT_TRUE(h.run()) << h.error();
+  EXPECT_EQ(h.outputs<StereoPair>("pair").size(), 2u);
+  ps["count"] = 5;
+  auto h5 = Harness::node("stereo_image_source", ps);
+  EXPECT_NE(run_error(h5).find("left_003.png"), std::string::npos) << h5.error();
+}
+
+TEST(StereoImageSource, OnePairFromPlainFileNames) {
+  write_pairs(0, 1, {64, 48});
+  auto h = Harness::node("stereo_image_source",
+                         {{"left", scratch_path("left_000.png")}, {"right", scratch_path("right_000.png")},
+                          {"fx", 300.0}, {"baseline_m", 0.2}});
+  ASSERT_TRUE(h.run()) << h.error();
+  ASSERT_EQ(h.outputs<StereoPair>("pair").size(), 1u);
+}
+
+TEST(StereoImageSource, BadInputIsAClearError) {
+  write_pairs(0, 1, {64, 48});
+  {  // a stray %s must not reach printf
+    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_%s.png")},
+                                                   {"right", scratch_path("right_%03d.png")},
+                                                   {"fx", 300.0}, {"baseline_m", 0.2}});
+    EXPECT_NE(run_error(h).find("left_%s.png"), std::string::npos) << h.error();
+  }
+  {
+    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("nope_%03d.png")},
+                                                   {"right", scratch_path("right_%03d.png")},
+                                                   {"fx", 300.0}, {"baseline_m", 0.2}});
+    EXPECT_NE(run_error(h).find("nope_000.png' does not exist"), std::string::npos) << h.error();
+  }
+  {  // no calibration and no focal length
+    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_%03d.png")},
+                                                   {"right", scratch_path("right_%03d.png")}});
+    EXPECT_NE(run_error(h).find("baseline_m"), std::string::npos) << h.error();
+  }
+  {  // left and right of different sizes
+    cv::imwrite(scratch_path("small_r.png"), stereo_test::texture({60, 48}));
+    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
+                                                   {"right", scratch_path("small_r.png")},
+                                                   {"fx", 300.0}, {"baseline_m", 0.2}});
+    const std::string e = run_error(h);
+    EXPECT_NE(e.find("64x48"), std::string::npos) << e;
+    EXPECT_NE(e.find("60x48"), std::string::npos) << e;
+  }
+  {  // a file that is not an image
+    std::ofstream(scratch_path("junk_r.png")) << "junk";
+    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
+                                                   {"right", scratch_path("junk_r.png")},
+                                                   {"fx", 300.0}, {"baseline_m", 0.2}});
+    EXPECT_NE(run_error(h).find("junk_r.png"), std::string::npos) << h.error();
+  }
+}
+
+TEST(StereoVideoSource, SplitsSideBySideFramesIntoHalves) {
+  const std::string path = scratch_path("sbs.avi");
+  const cv::Size half(160, 120);
+  {
+    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15, {2 * half.width, half.height});
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 5; ++i) {
+      cv::Mat f(half.height, 2 * half.width, CV_8UC3);
+      f.colRange(0, half.width).setTo(cv::Scalar(200, 40, 40));             // left: blue
+      f.colRange(half.width, 2 * half.width).setTo(cv::Scalar(40, 40, 200));  // right: red
+      w.write(f);
+    }
+  }
+  auto h = Harness::node("stereo_video_source", {{"path", path}, {"fx", 200.0}, {"baseline_m", 0.12}});
+  ASSERT_TRUE(h.run()) << h.error();
+  const auto pairs = h.outputs<StereoPair>("pair");
+  ASSERT_EQ(pairs.size(), 5u);
+  for (const auto& p : pairs) {
+    ASSERT_EQ(p->left.pixels.size(), half);
+    ASSERT_EQ(p->right.pixels.size(), half);
+    const cv::Vec3b l = p->left.pixels.at<cv::Vec3b>(60, 80), r = p->right.pixels.at<cv::Vec3b>(60, 80);
+    EXPECT_GT(l[0], 150);
+    EXPECT_LT(l[2], 90);
+    EXPECT_GT(r[2], 150);
+    EXPECT_LT(r[0], 90);
+    EXPECT_EQ(p->baseline_m, 0.12);
+  }
+  EXPECT_EQ(pairs[1].stamp_ns - pairs[0].stamp_ns, 1'000'000'000 / 15);
+}
+
+TEST(StereoVideoSource, MissingFileIsAClearError) {
+  auto h = Harness::node("stereo_video_source",
+                         {{"path", scratch_path("none.avi")}, {"fx", 200.0}, {"baseline_m", 0.12}});
+  EXPECT_NE(run_error(h).find("none.avi' does not exist"), std::string::npos) << h.error();
+}
+
+TEST(StereoCamera, AMissingDeviceIsNamed) {
+  auto h = Harness::node("stereo_camera", {{"device", "/dev/video97"}, {"fx", 350.0}, {"baseline_m", 0.12}});
+  EXPECT_NE(run_error(h).find("'/dev/video97'"), std::string::npos) << h.error();
+}
+
+TEST(StereoSources, ImagesThroughDepthInAGraph) {
+  write_pairs(0, 2, {160, 120});
+  const std::string yaml =
+      "nodes:\n"
+      "  cam: {plugin: stereo_image_source, params: {left: '" + scratch_path("left_%03d.png") +
+      "', right: '" + scratch_path("right_%03d.png") + "', fx: 400, baseline_m: 0.1}}\n"
+      "  depth: {plugin: stereo_depth, params: {num_disparities: 16}}\n"
+      "edges:\n"
+      "  - cam.pair -> depth.pair\n";
+  auto h = Harness::graph(yaml);
+  ASSERT_TRUE(h.run()) << h.error();
+  const auto depths = h.outputs<DepthImage>("depth.depth");
+  ASSERT_EQ(depths.size(), 2u);
+  // Shift 8 px, f 400, B 0.1: 5 m in the textured middle.
+  EXPECT_NEAR(depths[0]->depth.at<float>(60, 80), 5.0, 0.2);
+}
