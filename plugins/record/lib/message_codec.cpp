@@ -243,4 +243,65 @@ OdometryPose odometry_from_json(const json& j) {
   return m;
 }
 
+namespace {
+const char* const kFollowModes[] = {"following", "replicating", "searching", "stopped"};
+}  // namespace
+
+json to_json(const FollowerState& m, int64_t stamp_ns) {
+  const int id = static_cast<int>(m.mode);
+  if (id < 0 || id > 3) throw CodecError("FollowerState mode " + std::to_string(id) + " is unknown");
+  return {{"timestamp", time_to_json(stamp_ns)},
+          {"mode", kFollowModes[id]},
+          {"mode_id", id},
+          {"target_visible", m.target_visible},
+          {"unseen_s", num(m.unseen_s)},
+          {"target_known", m.target_known},
+          {"target_x", num(m.target_x)},
+          {"target_y", num(m.target_y)},
+          {"path_points", m.path_points},
+          {"path_index", m.path_index},
+          {"searched_rad", num(m.searched_rad)}};
+}
+
+FollowerState follower_state_from_json(const json& j) {
+  FollowerState m;
+  const json& mode = field(j, "mode");
+  if (!mode.is_string()) throw CodecError("field 'mode' is not a string");
+  bool known = false;
+  for (int i = 0; i < 4; ++i)
+    if (mode.get_ref<const std::string&>() == kFollowModes[i])
+      m.mode = static_cast<FollowMode>(i), known = true;
+  if (!known)
+    throw CodecError("field 'mode' is " + mode.dump() +
+                     ", not following, replicating, searching or stopped");
+  m.target_visible = get_bool(j, "target_visible");
+  m.unseen_s = get_num(j, "unseen_s");
+  m.target_known = get_bool(j, "target_known");
+  m.target_x = get_num(j, "target_x");
+  m.target_y = get_num(j, "target_y");
+  m.path_points = static_cast<int>(get_int(j, "path_points"));
+  m.path_index = static_cast<int>(get_int(j, "path_index"));
+  m.searched_rad = get_num(j, "searched_rad");
+  return m;
+}
+
+json to_json(const Path2D& m, int64_t stamp_ns) {
+  json points = json::array();
+  for (const cv::Point2d& p : m.points) points.push_back({{"x", num(p.x)}, {"y", num(p.y)}});
+  return {{"timestamp", time_to_json(stamp_ns)},
+          {"frame_id", m.frame_id},
+          {"points", std::move(points)}};
+}
+
+Path2D path_from_json(const json& j) {
+  Path2D m;
+  const json& frame = field(j, "frame_id");
+  if (!frame.is_string()) throw CodecError("field 'frame_id' is not a string");
+  m.frame_id = frame.get<std::string>();
+  const json& points = field(j, "points");
+  if (!points.is_array()) throw CodecError("field 'points' must be an array");
+  for (const json& p : points) m.points.push_back({get_num(p, "x"), get_num(p, "y")});
+  return m;
+}
+
 }  // namespace tether::record

@@ -29,6 +29,9 @@ nlohmann::json to_json(const VelocityCommand& m, int64_t stamp_ns);
 nlohmann::json to_json(const PanTiltCommand& m, int64_t stamp_ns);
 /// foxglove.Odometry; theta is also kept exactly in metadata (a quaternion does not round-trip).
 nlohmann::json to_json(const OdometryPose& m, int64_t stamp_ns);
+/// `mode` as its name ("following", ...) and as `mode_id` (0-3) for plots.
+nlohmann::json to_json(const FollowerState& m, int64_t stamp_ns);
+nlohmann::json to_json(const Path2D& m, int64_t stamp_ns);
 
 /// Logs written before GroundTruth had its own stream hold `truth` and `has_truth` in their
 /// Targets; they are read (and ignored) like any other extra field.
@@ -39,5 +42,8 @@ StateEstimate state_estimate_from_json(const nlohmann::json& j);
 VelocityCommand velocity_from_json(const nlohmann::json& j);
 PanTiltCommand pan_tilt_from_json(const nlohmann::json& j);
 OdometryPose odometry_from_json(const nlohmann::json& j);
+/// The mode is read from its name; an unknown name is a CodecError naming it.
+FollowerState follower_state_from_json(const nlohmann::json& j);
+Path2D path_from_json(const nlohmann::json& j);
 
 }  // namespace tether::record

@@ -13,7 +13,8 @@ using nlohmann::json;
 
 std::vector<std::string> recordable_types() {
   return {"Image",         "DepthImage",     "Target",         "GroundTruth",  "Window",
-          "StateEstimate", "VelocityCommand", "PanTiltCommand", "OdometryPose"};
+          "StateEstimate", "VelocityCommand", "PanTiltCommand", "OdometryPose", "FollowerState",
+          "Path2D"};
 }
 
 bool is_recordable(const std::string& type) {
@@ -69,6 +70,10 @@ std::string encode_packet(const Packet& p, const ImageEncodeOptions& images) {
     j = to_json(*p.as<PanTiltCommand>(), t);
   else if (p.is<OdometryPose>())
     j = to_json(*p.as<OdometryPose>(), t);
+  else if (p.is<FollowerState>())
+    j = to_json(*p.as<FollowerState>(), t);
+  else if (p.is<Path2D>())
+    j = to_json(*p.as<Path2D>(), t);
   else
     throw CodecError(std::string("messages of type '") + p.type() +
                      "' cannot be recorded (recordable types: " + recordable_list() + ")");
@@ -98,6 +103,8 @@ Packet decode_packet(const std::string& type, const std::string& data, int64_t s
   if (type == "VelocityCommand") return packet(velocity_from_json(j), stamp_ns);
   if (type == "PanTiltCommand") return packet(pan_tilt_from_json(j), stamp_ns);
   if (type == "OdometryPose") return packet(odometry_from_json(j), stamp_ns);
+  if (type == "FollowerState") return packet(follower_state_from_json(j), stamp_ns);
+  if (type == "Path2D") return packet(path_from_json(j), stamp_ns);
   throw CodecError("no decoder for type '" + type + "' (decodable types: " + recordable_list() +
                    ")");
 }

@@ -22,7 +22,7 @@ struct ChannelEncoding {
 };
 
 /// The types a recorder can write: Image, DepthImage, Target, GroundTruth, Window,
-/// StateEstimate, VelocityCommand, PanTiltCommand, OdometryPose.
+/// StateEstimate, VelocityCommand, PanTiltCommand, OdometryPose, FollowerState, Path2D.
 std::vector<std::string> recordable_types();
 bool is_recordable(const std::string& type);
 
