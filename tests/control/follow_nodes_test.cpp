@@ -7,6 +7,7 @@
 #include <tether/types.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -325,4 +326,46 @@ TEST(FollowSupervisor, FindsThePersonAgainAfterTheCornerAndFollows) {
   EXPECT_LT(distance(r.robot.back(), end), 1.2);
   EXPECT_GT(r.robot.back().y, 1.5);
   EXPECT_TRUE(r.states.back().target_visible);
+}
+
+TEST(FollowSupervisor, TheDocumentedGraphSnippetRuns) {
+  // The snippet of docs/control.md, with the log written to a scratch file.
+  std::ifstream doc(std::string(TETHER_SOURCE_DIR) + "/docs/control.md");
+  ASSERT_TRUE(doc) << "docs/control.md";
+  std::string line, yaml;
+  bool in = false;
+  while (std::getline(doc, line)) {
+    if (line.rfind("# follow_supervisor closed on odometry_integrator", 0) == 0) in = true;
+    if (in && line.rfind("```", 0) == 0) break;
+    if (in) yaml += line + "\n";
+  }
+  ASSERT_FALSE(yaml.empty()) << "snippet not found in docs/control.md";
+  const std::string log_path = tether_test::scratch_path("snippet.mcap");
+  const size_t at = yaml.find("output/follow.mcap");
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, std::string("output/follow.mcap").size(), log_path);
+
+  Harness h = Harness::graph(yaml);
+  // Seen 2 m ahead for 1 s, then gone for 6 s: follow, replicate, search.
+  for (int k = 0; k < 140; ++k) {
+    Target t;
+    if (k < 20) t = seen(336, 2.0);
+    h.feed("sup.target", t, k * 50 * kMs + 1);
+    ASSERT_TRUE(h.run()) << h.error();
+  }
+  const auto states = h.outputs<FollowerState>("sup.state");
+  const auto odom = h.outputs<OdometryPose>("odom.odometry");
+  const RunResult r = h.finish();
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(states.size(), 140u);
+  ASSERT_EQ(odom.size(), 140u);
+  EXPECT_GT(odom.back()->x, 0.5);  // the integrator moved the robot along the commands
+  std::vector<FollowMode> modes;
+  for (const auto& s : states)
+    if (modes.empty() || modes.back() != s->mode) modes.push_back(s->mode);
+  ASSERT_GE(modes.size(), 3u);
+  EXPECT_EQ(modes[0], FollowMode::Following);
+  EXPECT_EQ(modes[1], FollowMode::Replicating);
+  EXPECT_EQ(modes[2], FollowMode::Searching);
+  EXPECT_TRUE(std::filesystem::file_size(log_path) > 1000) << log_path;
 }
