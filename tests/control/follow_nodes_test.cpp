@@ -3,8 +3,6 @@
 // with a unicycle robot integrated here, a person walking an L-shaped corridor round a
 // corner and out of sight.
 #include <gtest/gtest.h>
-#include <tether/testing.hpp>
-#include <tether/types.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +10,8 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tether/testing.hpp>
+#include <tether/types.hpp>
 #include <vector>
 
 #include "odometry.hpp"
@@ -51,9 +51,9 @@ std::string refused(const std::string& plugin, const std::map<std::string, std::
 }
 
 const std::map<std::string, std::string> kBare = {
-    {"kp_distance", "0.5"},      {"ki_distance", "0.1"},        {"kp_column", "0.002"},
-    {"ki_column", "0.001"},      {"deadband_m", "0"},           {"deadband_px", "0"},
-    {"max_linear_accel", "100"}, {"max_angular_accel", "100"},  {"max_angular", "10"},
+    {"kp_distance", "0.5"},      {"ki_distance", "0.1"},       {"kp_column", "0.002"},
+    {"ki_column", "0.001"},      {"deadband_m", "0"},          {"deadband_px", "0"},
+    {"max_linear_accel", "100"}, {"max_angular_accel", "100"}, {"max_angular", "10"},
     {"default_period", "0.1"},   {"image_width", "640"}};
 
 }  // namespace
@@ -83,8 +83,8 @@ TEST(PiFollow, NanDepthStopsForwardMotionAndAbsentTargetRampsToZero) {
   ASSERT_TRUE(h.run()) << h.error();
   const auto c = h.outputs<VelocityCommand>("command");
   ASSERT_EQ(c.size(), 21u);
-  EXPECT_NEAR(c[9]->linear, 1.0, 1e-12);       // saturated at max_linear (ramped 0.1 a step)
-  EXPECT_NEAR(c[10]->linear, 0.9, 1e-12);      // depth unknown: slowing to 0
+  EXPECT_NEAR(c[9]->linear, 1.0, 1e-12);   // saturated at max_linear (ramped 0.1 a step)
+  EXPECT_NEAR(c[10]->linear, 0.9, 1e-12);  // depth unknown: slowing to 0
   EXPECT_DOUBLE_EQ(c.back()->linear, 0);
   EXPECT_DOUBLE_EQ(c.back()->angular, 0);
 }
@@ -221,11 +221,11 @@ Target observe(const OdometryPose& robot, cv::Point2d person, bool gone) {
 }
 
 struct LoopRun {
-  std::vector<FollowMode> modes;   ///< each change of mode, in order
+  std::vector<FollowMode> modes;  ///< each change of mode, in order
   std::vector<OdometryPose> robot;
   std::vector<FollowerState> states;
   std::vector<double> times;
-  cv::Point2d last_seen{0, 0};     ///< true person position at the last sighting
+  cv::Point2d last_seen{0, 0};  ///< true person position at the last sighting
   double last_seen_t = -1;
   Path2D last_path;
   double max_v = 0, max_w = 0, max_dv = 0;
@@ -234,8 +234,8 @@ struct LoopRun {
 /// 20 Hz closed loop: the supervisor's command drives a unicycle for 50 ms, whose pose is the
 /// next odometry message.
 LoopRun closed_loop(const Person& person, double seconds) {
-  Harness h = Harness::node("follow_supervisor",
-                            params({{"image_width", "640"}, {"hfov_deg", "90"}}));
+  Harness h =
+      Harness::node("follow_supervisor", params({{"image_width", "640"}, {"hfov_deg", "90"}}));
   LoopRun r;
   OdometryPose pose;
   VelocityCommand last;

@@ -1,17 +1,17 @@
 // The follower's state and path in a log: follow_supervisor's FollowerState and Path2D
 // outputs through mcap_recorder, their schemas, and their JSON read back.
 #include <gtest/gtest.h>
-#include <tether/testing.hpp>
-#include <tether/types.hpp>
 
 #include <set>
 #include <string>
+#include <tether/testing.hpp>
+#include <tether/types.hpp>
 
 #include "mcap_reader.hpp"
 #include "message_codec.hpp"
 #include "packet_codec.hpp"
-#include "scratch.hpp"
 #include "schemas.hpp"
+#include "scratch.hpp"
 #include "targets.hpp"
 
 using namespace tether;
@@ -74,7 +74,8 @@ TEST(FollowRecord, McapRecorderWritesTheSupervisorsStateAndPath) {
   auto h = tether::testing::Harness::graph(R"(
 nodes:
   sup: {plugin: follow_supervisor}
-  rec: {plugin: mcap_recorder, params: {path: ")" + log_path + R"(",
+  rec: {plugin: mcap_recorder, params: {path: ")" +
+                                           log_path + R"(",
                                          topics: "/follow/state,/follow/path"}}
 edges:
   - sup.state -> rec.in0

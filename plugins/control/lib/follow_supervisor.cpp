@@ -59,9 +59,8 @@ void FollowSupervisor::start_searching(double now_s, const OdometryPose* pose) {
   state_.mode = FollowMode::Searching;
 }
 
-VelocityCommand FollowSupervisor::step(double now_s, const Observation& o,
-                                       const OdometryPose* pose, const CameraModel& cam,
-                                       double T) {
+VelocityCommand FollowSupervisor::step(double now_s, const Observation& o, const OdometryPose* pose,
+                                       const CameraModel& cam, double T) {
   if (pose && !(std::isfinite(pose->x) && std::isfinite(pose->y) && std::isfinite(pose->theta)))
     throw std::invalid_argument("odometry pose is not finite (x " + std::to_string(pose->x) +
                                 ", y " + std::to_string(pose->y) + ", theta " +

@@ -4,11 +4,10 @@
 // every mode, so one set of speed/acceleration limits shapes the command across switches.
 #pragma once
 
-#include <tether/types.hpp>
-
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <tether/types.hpp>
 
 #include "pi_follow_law.hpp"
 #include "pure_pursuit.hpp"
@@ -17,13 +16,13 @@
 namespace tether::control {
 
 struct SupervisorConfig {
-  double lost_timeout_s = 0.5;      ///< unseen this long: replicate the path (paper: 0.5 s)
-  double search_angle = 2 * M_PI;   ///< turn this far on the spot before giving up, rad
-  double search_rate = 0.6;         ///< rad/s while searching
-  double search_timeout_s = 20;     ///< give up after searching this long, s
-  std::size_t history = 100;        ///< target positions kept (paper: p = 100)
-  double min_spacing_m = 0.05;      ///< closer positions are not stored
-  bool restart_on_sight = false;    ///< once stopped, a sighting starts following again
+  double lost_timeout_s = 0.5;     ///< unseen this long: replicate the path (paper: 0.5 s)
+  double search_angle = 2 * M_PI;  ///< turn this far on the spot before giving up, rad
+  double search_rate = 0.6;        ///< rad/s while searching
+  double search_timeout_s = 20;    ///< give up after searching this long, s
+  std::size_t history = 100;       ///< target positions kept (paper: p = 100)
+  double min_spacing_m = 0.05;     ///< closer positions are not stored
+  bool restart_on_sight = false;   ///< once stopped, a sighting starts following again
 
   /// Throws std::invalid_argument naming `who`, the field and its value.
   void validate(const std::string& who) const;
@@ -31,8 +30,7 @@ struct SupervisorConfig {
 
 class FollowSupervisor {
  public:
-  FollowSupervisor(const SupervisorConfig& s, const PiFollowConfig& f,
-                   const PurePursuitConfig& p);
+  FollowSupervisor(const SupervisorConfig& s, const PiFollowConfig& f, const PurePursuitConfig& p);
 
   /// What the tracker reported this frame.
   struct Observation {

@@ -8,11 +8,12 @@ namespace tether::control {
 
 void PiFollowConfig::validate(const std::string& who) const {
   const std::pair<const char*, double> values[] = {
-      {"kp_distance", kp_distance}, {"ki_distance", ki_distance}, {"kp_column", kp_column},
-      {"ki_column", ki_column},     {"distance", distance},       {"deadband_m", deadband_m},
-      {"deadband_px", deadband_px}, {"max_linear", max_linear},   {"max_reverse", max_reverse},
-      {"max_linear_accel", max_linear_accel},                     {"max_angular", max_angular},
-      {"max_angular_accel", max_angular_accel}};
+      {"kp_distance", kp_distance}, {"ki_distance", ki_distance},
+      {"kp_column", kp_column},     {"ki_column", ki_column},
+      {"distance", distance},       {"deadband_m", deadband_m},
+      {"deadband_px", deadband_px}, {"max_linear", max_linear},
+      {"max_reverse", max_reverse}, {"max_linear_accel", max_linear_accel},
+      {"max_angular", max_angular}, {"max_angular_accel", max_angular_accel}};
   for (const auto& [name, v] : values) {
     if (!std::isfinite(v))
       throw std::invalid_argument(who + ": '" + name + "' must be finite, got " +
@@ -25,10 +26,8 @@ void PiFollowConfig::validate(const std::string& who) const {
       {"max_angular", max_angular}, {"max_angular_accel", max_angular_accel}};
   for (const auto& [name, v] : non_negative)
     if (v < 0)
-      throw std::invalid_argument(who + ": '" + name + "' must be >= 0, got " +
-                                  std::to_string(v));
+      throw std::invalid_argument(who + ": '" + name + "' must be >= 0, got " + std::to_string(v));
 }
-
 
 void PiFollowLaw::configure(const PiFollowConfig& c) {
   c.validate("PiFollowLaw");
@@ -41,8 +40,7 @@ void PiFollowLaw::configure(const PiFollowConfig& c) {
   angular_.set_limits({c.max_angular, -c.max_angular, c.max_angular_accel});
 }
 
-VelocityCommand PiFollowLaw::follow(double depth_m, double column_px, double xmid_px,
-                                    double T) {
+VelocityCommand PiFollowLaw::follow(double depth_m, double column_px, double xmid_px, double T) {
   double v = 0;  // unknown depth: no forward motion, integral held (no update)
   if (std::isfinite(depth_m) && depth_m > 0) {
     double e = depth_m - c_.distance;  // eq. 2

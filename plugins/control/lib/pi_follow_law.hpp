@@ -2,9 +2,8 @@
 // with deadbands, anti-windup and the speed/acceleration limits of control_laws.hpp.
 #pragma once
 
-#include <tether/types.hpp>
-
 #include <string>
+#include <tether/types.hpp>
 
 #include "control_laws.hpp"
 
@@ -12,15 +11,15 @@ namespace tether::control {
 
 /// Gains, reference and limits of PiFollowLaw.
 struct PiFollowConfig {
-  double kp_distance = 0.6;   ///< Kp, (m/s)/m
-  double ki_distance = 0.05;  ///< Ki, (m/s)/(m s)
-  double kp_column = 0.003;   ///< Kp', (rad/s)/px
-  double ki_column = 0.0005;  ///< Ki', (rad/s)/(px s)
-  double distance = 1.0;      ///< D, m
-  double deadband_m = 0.05;   ///< |d - D| below this: no forward correction
-  double deadband_px = 10;    ///< |x - Xmid| below this: no turn
-  double max_linear = 1.0;    ///< m/s (the paper runs up to 1.0 m/s)
-  double max_reverse = 0.0;   ///< m/s backwards (0: never reverse)
+  double kp_distance = 0.6;        ///< Kp, (m/s)/m
+  double ki_distance = 0.05;       ///< Ki, (m/s)/(m s)
+  double kp_column = 0.003;        ///< Kp', (rad/s)/px
+  double ki_column = 0.0005;       ///< Ki', (rad/s)/(px s)
+  double distance = 1.0;           ///< D, m
+  double deadband_m = 0.05;        ///< |d - D| below this: no forward correction
+  double deadband_px = 10;         ///< |x - Xmid| below this: no turn
+  double max_linear = 1.0;         ///< m/s (the paper runs up to 1.0 m/s)
+  double max_reverse = 0.0;        ///< m/s backwards (0: never reverse)
   double max_linear_accel = 0.8;   ///< m/s^2
   double max_angular = 1.2;        ///< rad/s
   double max_angular_accel = 3.0;  ///< rad/s^2

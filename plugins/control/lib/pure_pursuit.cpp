@@ -9,9 +9,8 @@ namespace tether::control {
 
 void PurePursuitConfig::validate(const std::string& who) const {
   const std::pair<const char*, double> positive[] = {
-      {"lookahead", lookahead},         {"speed", speed},
-      {"arrive_radius", arrive_radius}, {"slow_radius", slow_radius},
-      {"min_speed", min_speed},         {"turn_in_place", turn_in_place},
+      {"lookahead", lookahead},     {"speed", speed},         {"arrive_radius", arrive_radius},
+      {"slow_radius", slow_radius}, {"min_speed", min_speed}, {"turn_in_place", turn_in_place},
       {"turn_rate", turn_rate}};
   for (const auto& [name, v] : positive)
     if (!(v > 0) || !std::isfinite(v))

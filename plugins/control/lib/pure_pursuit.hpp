@@ -2,12 +2,10 @@
 // through a point `lookahead` ahead along the path, and stops at the path's last point.
 #pragma once
 
-#include <tether/types.hpp>
-
-#include <opencv2/core/types.hpp>
-
 #include <cstddef>
+#include <opencv2/core/types.hpp>
 #include <string>
+#include <tether/types.hpp>
 #include <vector>
 
 namespace tether::control {

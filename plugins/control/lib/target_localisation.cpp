@@ -15,8 +15,7 @@ double bearing(double column_px, const CameraModel& cam) {
 
 cv::Point2d target_in_robot(double depth_m, double column_px, const CameraModel& cam) {
   const double b = bearing(column_px, cam);
-  if (cam.depth == DepthKind::OpticalAxis)
-    return {cam.forward_m + depth_m, -depth_m * std::tan(b)};
+  if (cam.depth == DepthKind::OpticalAxis) return {cam.forward_m + depth_m, -depth_m * std::tan(b)};
   return {cam.forward_m + depth_m * std::cos(b), -depth_m * std::sin(b)};
 }
 

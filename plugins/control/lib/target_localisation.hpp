@@ -8,12 +8,10 @@
 // frame.
 #pragma once
 
-#include <tether/types.hpp>
-
-#include <opencv2/core/types.hpp>
-
 #include <cstddef>
 #include <deque>
+#include <opencv2/core/types.hpp>
+#include <tether/types.hpp>
 
 namespace tether::control {
 

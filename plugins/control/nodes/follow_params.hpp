@@ -3,14 +3,13 @@
 // that gives Xmid and the bearing (parameters, or the camera info of an optional depth input).
 #pragma once
 
-#include <tether/plugin.hpp>
-#include <tether/types.hpp>
-
 #include <cmath>
 #include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
 
 #include "control_laws.hpp"
 #include "pi_follow_law.hpp"
@@ -53,8 +52,7 @@ struct FollowParams {
     s.param("max_linear_accel", &c.max_linear_accel, 0.8, "acceleration limit, m/s^2")
         .min(0)
         .on_change(retune);
-    s.param("max_angular", &c.max_angular, 1.2, "turn-rate limit, rad/s").min(0)
-        .on_change(retune);
+    s.param("max_angular", &c.max_angular, 1.2, "turn-rate limit, rad/s").min(0).on_change(retune);
     s.param("max_angular_accel", &c.max_angular_accel, 3.0, "turn acceleration limit, rad/s^2")
         .min(0)
         .on_change(retune);
@@ -88,8 +86,9 @@ struct CameraParams {
   Input<DepthImage> depth;
 
   void declare(Spec& s) {
-    depth = s.input<DepthImage>("depth", "depth map whose camera info (fx, cx) overrides the "
-                                         "camera parameters; its pixels are not read")
+    depth = s.input<DepthImage>("depth",
+                                "depth map whose camera info (fx, cx) overrides the "
+                                "camera parameters; its pixels are not read")
                 .latest()
                 .optional();
     s.param("image_width", &image_width, 640, "image width, px: Xmid = width/2 when cx is 0")

@@ -2,32 +2,37 @@
 // following while the target is seen (the law of pi_follow), replication of the target's
 // stored path once it has been unseen for lost_timeout, a turn on the spot at the path's
 // end, and a stop when that finds nothing. Its state and path are outputs for recording.
+#include "follow_supervisor.hpp"
+
+#include <memory>
 #include <tether/plugin.hpp>
 #include <tether/types.hpp>
 
-#include <memory>
-
 #include "control_params.hpp"
 #include "follow_params.hpp"
-#include "follow_supervisor.hpp"
 
 namespace tether::control {
 
 class FollowSupervisorNode : public Node {
  public:
   void declare(Spec& s) override {
-    s.doc("Stereo follower: PI following, path replication when the target is lost, search, "
-          "stop.");
+    s.doc(
+        "Stereo follower: PI following, path replication when the target is lost, search, "
+        "stop.");
     target_ = s.input<Target>("target", "tracked target, one per frame, present or not");
-    odometry_ = s.input<OdometryPose>("odometry", "base pose in the odometry frame (driver or "
-                                                  "odometry_integrator)")
+    odometry_ = s.input<OdometryPose>("odometry",
+                                      "base pose in the odometry frame (driver or "
+                                      "odometry_integrator)")
                     .latest();
-    command_ = s.output<VelocityCommand>("command", "base speed (m/s), turn rate (rad/s, > 0 "
-                                                    "left)");
-    state_ = s.output<FollowerState>("state", "mode (following, replicating, searching, "
-                                              "stopped) and the last target position");
-    path_ = s.output<Path2D>("path", "stored target positions (odom frame); while "
-                                     "replicating, the path being driven");
+    command_ = s.output<VelocityCommand>("command",
+                                         "base speed (m/s), turn rate (rad/s, > 0 "
+                                         "left)");
+    state_ = s.output<FollowerState>("state",
+                                     "mode (following, replicating, searching, "
+                                     "stopped) and the last target position");
+    path_ = s.output<Path2D>("path",
+                             "stored target positions (odom frame); while "
+                             "replicating, the path being driven");
     params_.declare(s, "follow_supervisor", [this] {
       if (sup_) sup_->configure_follow(params_.c);
     });
@@ -35,8 +40,7 @@ class FollowSupervisorNode : public Node {
     s.param("lost_timeout", &sup_cfg_.lost_timeout_s, 0.5,
             "target unseen this long: replicate its path, s (paper: 0.5)")
         .range(1e-3, 60);
-    s.param("history", &history_, 100, "target positions kept (paper: p = 100)")
-        .range(1, 100000);
+    s.param("history", &history_, 100, "target positions kept (paper: p = 100)").range(1, 100000);
     s.param("min_spacing", &sup_cfg_.min_spacing_m, 0.05,
             "a target position closer than this to the last one stored is not stored, m")
         .range(0, 10);
@@ -45,13 +49,11 @@ class FollowSupervisorNode : public Node {
         .range(1, 3600);
     s.param("search_rate", &sup_cfg_.search_rate, 0.6, "turn rate while searching, rad/s")
         .range(1e-3, 10);
-    s.param("search_timeout", &sup_cfg_.search_timeout_s, 20.0,
-            "stop after searching this long, s")
+    s.param("search_timeout", &sup_cfg_.search_timeout_s, 20.0, "stop after searching this long, s")
         .range(1e-3, 3600);
     s.param("restart_on_sight", &sup_cfg_.restart_on_sight, false,
             "once stopped, a sighting of the target starts following again");
-    s.param("path_speed", &pursuit_.speed, 0.5, "cruise speed along the path, m/s")
-        .range(1e-3, 10);
+    s.param("path_speed", &pursuit_.speed, 0.5, "cruise speed along the path, m/s").range(1e-3, 10);
     s.param("lookahead", &pursuit_.lookahead, 0.4, "pure-pursuit look-ahead along the path, m")
         .range(1e-3, 10);
     s.param("arrive_radius", &pursuit_.arrive_radius, 0.1,

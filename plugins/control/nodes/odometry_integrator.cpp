@@ -1,11 +1,10 @@
 // odometry_integrator: dead reckoning for a base or simulator that gives no pose: integrates
 // each VelocityCommand over the time to the next (zero-order hold) along the unicycle's arc.
-#include <tether/plugin.hpp>
-#include <tether/types.hpp>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
 
 #include "odometry.hpp"
 
@@ -17,15 +16,14 @@ class OdometryIntegrator : public Node {
     s.doc("Integrates base velocities into an OdometryPose (x, y, theta).");
     velocity_ = s.input<VelocityCommand>("velocity", "base speed (m/s) and turn rate (rad/s)");
     odometry_ = s.output<OdometryPose>(
-        "odometry", "pose at this stamp (the previous velocity held since the previous one); "
-                    "linear/angular: the velocity now");
+        "odometry",
+        "pose at this stamp (the previous velocity held since the previous one); "
+        "linear/angular: the velocity now");
     s.param("initial_pose", &initial_, {0.0, 0.0, 0.0}, "[x (m), y (m), theta (rad)] at start")
         .size(3);
   }
 
-  void start(const Params&) override {
-    pose_ = {initial_[0], initial_[1], initial_[2], 0, 0};
-  }
+  void start(const Params&) override { pose_ = {initial_[0], initial_[1], initial_[2], 0, 0}; }
 
   void process(Context& ctx) override {
     const auto v = ctx.get(velocity_);

@@ -14,11 +14,13 @@ class PiFollow : public Node {
  public:
   void declare(Spec& s) override {
     s.doc("PI following on depth and image column (stereo follower, eq. 2-3).");
-    target_ = s.input<Target>("target", "tracked target: center.x (px), depth_m (m, 0 or NaN: "
-                                        "unknown), present");
+    target_ = s.input<Target>("target",
+                              "tracked target: center.x (px), depth_m (m, 0 or NaN: "
+                              "unknown), present");
     command_ = s.output<VelocityCommand>(
-        "command", "base speed (m/s) and turn rate (rad/s, > 0 left); ramps to 0 while the "
-                   "target is absent");
+        "command",
+        "base speed (m/s) and turn rate (rad/s, > 0 left); ramps to 0 while the "
+        "target is absent");
     params_.declare(s, "pi_follow", [this] { law_.configure(params_.c); });
     camera_.declare(s);
     s.param("default_period", &default_T_, 1.0 / 30, "period used when stamps do not advance, s")
@@ -35,8 +37,7 @@ class PiFollow : public Node {
     auto t = ctx.get(target_);
     const double T = clock_.period(ctx.stamp_ns(), default_T_);
     const CameraModel cam = camera_.model(ctx);
-    ctx.send(command_, t->present ? law_.follow(t->depth_m, t->center.x, cam.cx, T)
-                                  : law_.stop(T));
+    ctx.send(command_, t->present ? law_.follow(t->depth_m, t->center.x, cam.cx, T) : law_.stop(T));
   }
 
   const PiFollowLaw& law() const { return law_; }
