@@ -213,3 +213,90 @@ TEST(PurePursuit, DrivesAnLShapedPathToItsEnd) {
   EXPECT_NEAR(pose.y, 2.0, 0.1);
   EXPECT_LT(max_dev, 0.3);  // cuts the corner by less than the look-ahead
 }
+
+namespace {
+
+/// A supervisor on a 640 px, fx = 320 camera; `step` feeds one 50 ms frame.
+struct Supervised {
+  explicit Supervised(SupervisorConfig s = {}) : sup(s, PiFollowConfig{}, PurePursuitConfig{}) {
+    cam.fx = 320, cam.cx = 320;
+  }
+  tether::VelocityCommand step(bool present, double depth, double column,
+                               const OdometryPose* pose) {
+    t += 0.05;
+    return sup.step(t, {present, depth, column}, pose, cam, 0.05);
+  }
+  FollowSupervisor sup;
+  CameraModel cam;
+  double t = 0;
+};
+
+}  // namespace
+
+TEST(FollowSupervisorLogic, SearchesTheWayThePathTurnedAndGivesUpOnTimeout) {
+  SupervisorConfig s;
+  s.search_timeout_s = 2.0;
+  Supervised f(s);
+  // The person walks ahead and turns right (to -y): robot fixed at the origin, facing +x.
+  const OdometryPose pose;
+  for (int i = 0; i < 20; ++i) f.step(true, 1.0 + 0.1 * i, 320, &pose);               // along +x
+  for (int i = 1; i <= 10; ++i) f.step(true, 2.9, 320 + 320 * 0.1 * i / 2.9, &pose);  // to -y
+  EXPECT_EQ(f.sup.state().mode, tether::FollowMode::Following);
+  EXPECT_NEAR(f.sup.state().target_y, -1.0, 1e-9);
+  // Lost for 0.55 s (the robot still at the origin): replicating. Then odometry puts the robot
+  // at the path's end: arrived, and it searches turning right, as the path turned.
+  const OdometryPose end{f.sup.state().target_x, f.sup.state().target_y, 0, 0, 0};
+  for (int i = 0; i < 11; ++i) f.step(false, 0, 0, &pose);
+  EXPECT_EQ(f.sup.state().mode, tether::FollowMode::Replicating);
+  const double w = f.step(false, 0, 0, &end).angular;
+  EXPECT_EQ(f.sup.state().mode, tether::FollowMode::Searching);
+  EXPECT_LT(w, 0);
+  // The odometry heading never changes, so only search_timeout (2 s) ends the search.
+  int steps = 0;
+  while (f.sup.state().mode == tether::FollowMode::Searching && steps < 100)
+    f.step(false, 0, 0, &end), ++steps;
+  EXPECT_EQ(f.sup.state().mode, tether::FollowMode::Stopped);
+  EXPECT_NEAR(steps * 0.05, 2.0, 0.051);
+  // Stopped ends following: a sighting is ignored unless restart_on_sight.
+  EXPECT_DOUBLE_EQ(f.step(true, 3.0, 320, &end).linear, 0);
+  EXPECT_EQ(f.sup.state().mode, tether::FollowMode::Stopped);
+}
+
+TEST(FollowSupervisorLogic, RestartOnSightAndNoOdometry) {
+  SupervisorConfig s;
+  s.restart_on_sight = true;
+  s.search_angle = 0.3;  // rad: a short search
+  Supervised f(s);
+  // No odometry at all: nothing is stored, and a loss goes straight to searching, whose
+  // angle is then the commanded turn integrated.
+  for (int i = 0; i < 5; ++i) f.step(true, 2.0, 320, nullptr);
+  EXPECT_FALSE(f.sup.state().target_known);
+  EXPECT_EQ(f.sup.history().points().size(), 0u);
+  for (int i = 0; i < 11; ++i) f.step(false, 0, 0, nullptr);
+  EXPECT_EQ(f.sup.state().mode, tether::FollowMode::Searching);
+  for (int i = 0; i < 60 && f.sup.state().mode == tether::FollowMode::Searching; ++i)
+    f.step(false, 0, 0, nullptr);
+  EXPECT_EQ(f.sup.state().mode, tether::FollowMode::Stopped);
+  EXPECT_GE(f.sup.state().searched_rad, 0.3);
+  f.step(true, 2.0, 320, nullptr);
+  EXPECT_EQ(f.sup.state().mode, tether::FollowMode::Following);
+}
+
+TEST(FollowSupervisorLogic, RefusesBadSettings) {
+  SupervisorConfig s;
+  s.lost_timeout_s = -0.5;
+  try {
+    FollowSupervisor f(s, {}, {});
+    FAIL() << "accepted a negative lost_timeout";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'lost_timeout' must be a positive number, got -0.5"),
+              std::string::npos)
+        << e.what();
+  }
+  PurePursuitConfig p;
+  p.lookahead = 0;
+  EXPECT_THROW(FollowSupervisor(SupervisorConfig{}, PiFollowConfig{}, p), std::invalid_argument);
+  Supervised f;
+  OdometryPose bad{0, std::nan(""), 0, 0, 0};
+  EXPECT_THROW(f.step(true, 2.0, 320, &bad), std::invalid_argument);
+}
