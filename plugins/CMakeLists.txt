@@ -3,6 +3,7 @@
 # TETHER_PLUGIN nodes in nodes/ and its `tether` subcommands in cli/; a family of nodes only is
 # flat. Families use each other's libraries by target name, which CMake resolves once the
 # whole tree is read, so this order is no build order.
+add_subdirectory(cnn)       # lib: tether_cnn (libtorch); nodes: cnn_tracker; cli: bench cnn
 add_subdirectory(colour)    # lib: tether_colour; nodes: colour_person_detector;
                             # cli: colour-model, bench colour (uses video, filters)
 add_subdirectory(control)   # lib: tether_control_laws; nodes: pan_tilt_pd, base_rotation ...

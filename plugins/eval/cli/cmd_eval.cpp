@@ -131,7 +131,7 @@ bool declares(const std::string& plugin, const std::string& param) {
 
 /// Default evaluated output: the Kalman filter's target, else the detector's.
 std::string default_output(const GraphDesc& g) {
-  for (const char* plugin : {"kalman_cv", "colour_person_detector"})
+  for (const char* plugin : {"kalman_cv", "colour_person_detector", "cnn_tracker"})
     for (const auto& n : g.nodes)
       if (n.plugin == plugin) return n.name + ".target";
   return "";
@@ -216,7 +216,7 @@ GraphDesc prepare_graph(const Args& a, const Sequence& seq, const RunPlan& plan,
   const std::string output = a.output.empty() ? default_output(g) : a.output;
   if (output.empty())
     bad_input(a.graph +
-              ": no kalman_cv or colour_person_detector node; name the evaluated "
+              ": no kalman_cv, colour_person_detector or cnn_tracker node; name the evaluated "
               "Target output with --output NODE.PORT");
   NodeDesc& col = g.add_node(kCollector, kCollector);
   col.params["total"] = tether::ConfigValue(static_cast<int>(seq.frames - plan.start));
