@@ -1,6 +1,8 @@
 // Truth maps: the PFM reader (byte order from the scale's sign, rows stored bottom to top),
 // PNG truth at its scale, aloe's truth at the scale of its pair, the bad-pixel count, and
 // bad files as clear errors.
+#include "disparity_truth.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
-#include "disparity_truth.hpp"
 #include "scratch.hpp"
 #include "stereo_test_util.hpp"
 
@@ -19,10 +20,12 @@ namespace st = tether::stereo;
 namespace {
 
 // A PFM written byte by byte, independent of write_pfm: rows bottom first.
-std::string hand_pfm(const std::string& name, bool little, const std::vector<std::vector<float>>& rows_top_first) {
+std::string hand_pfm(const std::string& name, bool little,
+                     const std::vector<std::vector<float>>& rows_top_first) {
   const std::string path = scratch_path(name);
   std::ofstream out(path, std::ios::binary);
-  out << "Pf\n" << rows_top_first[0].size() << " " << rows_top_first.size() << "\n"
+  out << "Pf\n"
+      << rows_top_first[0].size() << " " << rows_top_first.size() << "\n"
       << (little ? "-1.0" : "1.0") << "\n";
   for (auto it = rows_top_first.rbegin(); it != rows_top_first.rend(); ++it)
     for (float v : *it) {

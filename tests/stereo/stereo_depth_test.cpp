@@ -1,6 +1,8 @@
 // stereo_depth and its library: depth from disparity by hand, the node on a synthetic plane,
 // the bad-pixel rate on aloe against plain OpenCV SGBM, ROI depth against full-frame depth,
 // reduced resolution, and bad input.
+#include "stereo_depth.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <tether/types.hpp>
 
 #include "disparity_truth.hpp"
-#include "stereo_depth.hpp"
 #include "stereo_test_util.hpp"
 
 using tether::testing::Harness;
@@ -87,8 +88,9 @@ TEST(StereoDepth, NodeGivesThePlanesDepthWithTheLeftCamera) {
   for (int y = inner.y; y < inner.br().y; ++y)
     for (int x = inner.x; x < inner.br().x; ++x) {
       good += std::abs(depth.depth.at<float>(y, x) - 2.5f) < 0.05f;
-      if (disp.at<float>(y, x) > 0)
+      if (disp.at<float>(y, x) > 0) {
         EXPECT_NEAR(500 * 0.1 / disp.at<float>(y, x), depth.depth.at<float>(y, x), 1e-4);
+      }
     }
   EXPECT_GT(good, 0.98 * inner.area());
 }
@@ -174,6 +176,24 @@ TEST(StereoDepth, HalfResolutionGivesFullSizeDepthInFullResolutionPixels) {
   // Rescaled: disparities near the truth's (aloe's 47..106 at this size), not half of them.
   const auto b = stereo::bad_pixels(disp, truth, 2.0);
   EXPECT_LT(b.rate(), 0.35);
+}
+
+TEST(StereoDepth, HalfResolutionInsideAWindow) {
+  const StereoPair p = aloe_pair(0.5);
+  tether::testing::ParamMap params{{"num_disparities", 112}, {"scale", 0.5}};
+  auto full_h = Harness::node("stereo_depth", params);
+  const cv::Mat full = run_node(full_h, p, nullptr, 1);
+  auto roi_h = Harness::node("stereo_depth", params);
+  roi_h.connect("window");
+  Window w;
+  w.box = cv::Rect2d(240, 70, 160, 416);
+  const cv::Mat roi = run_node(roi_h, p, &w, 1);
+  ASSERT_EQ(roi.size(), p.left.pixels.size());
+  const cv::Rect box(240, 70, 160, 416);
+  cv::Mat outside = roi.clone();
+  outside(box).setTo(0);
+  EXPECT_EQ(cv::countNonZero(outside == outside), box.area()) << "values outside the window";
+  EXPECT_GT(close_fraction(roi(box), full(box)), 0.95);
 }
 
 TEST(StereoDepth, BadInputIsAClearError) {

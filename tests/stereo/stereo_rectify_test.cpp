@@ -39,7 +39,8 @@ std::string write_calibration(const std::string& name, const Rig& rig, const std
                                                   {"D2", rig.D2}, {"R", rig.R},   {"T", rig.T}};
   for (const auto& [key, m] : keys)
     if (skip != key) fs << key << m;
-  if (image_size.area() > 0) fs << "image_size" << std::vector<int>{image_size.width, image_size.height};
+  if (image_size.area() > 0)
+    fs << "image_size" << std::vector<int>{image_size.width, image_size.height};
   return path;
 }
 
@@ -120,11 +121,12 @@ TEST(StereoRectify, RotatedRigComesOutWithAlignedRows) {
     std::sort(dy.begin(), dy.end());
     return dy;
   };
-  const auto before = row_offsets(left, right), after = row_offsets(out.left.pixels, out.right.pixels);
+  const auto before = row_offsets(left, right),
+             after = row_offsets(out.left.pixels, out.right.pixels);
   ASSERT_GT(before.size(), 50u);
   ASSERT_GT(after.size(), 50u);
-  EXPECT_GT(before[before.size() / 2], 2.0);       // misaligned by several pixels
-  EXPECT_LT(after[after.size() / 2], 0.2);         // median row offset after rectification
+  EXPECT_GT(before[before.size() / 2], 2.0);  // misaligned by several pixels
+  EXPECT_LT(after[after.size() / 2], 0.2);    // median row offset after rectification
   EXPECT_LT(after[after.size() * 9 / 10], 0.5);
   EXPECT_NEAR(out.baseline_m, 0.12, 1e-3);
 }
@@ -132,7 +134,8 @@ TEST(StereoRectify, RotatedRigComesOutWithAlignedRows) {
 TEST(StereoRectify, MissingOrMalformedFilesNameTheKey) {
   EXPECT_NE(load_error(scratch_path("nowhere.yaml")).find("does not exist"), std::string::npos);
   for (const char* key : {"M1", "D1", "M2", "D2", "R", "T"}) {
-    const std::string e = load_error(write_calibration(std::string("no_") + key + ".yaml", Rig{}, key));
+    const std::string e =
+        load_error(write_calibration(std::string("no_") + key + ".yaml", Rig{}, key));
     EXPECT_NE(e.find(std::string("key '") + key + "' is missing"), std::string::npos) << e;
   }
   Rig bad;
@@ -177,8 +180,10 @@ TEST(StereoRectify, FramesOfAnotherSizeThanTheCalibrationAreRefused) {
 
 TEST(StereoRectify, GraphCheckNamesTheNodeAndTheKey) {
   const std::string path = write_calibration("no_T_graph.yaml", Rig{}, "T");
-  const std::string yaml = "nodes:\n  cam: {plugin: stereo_image_source, params: {left: l.png, "
-                           "right: r.png, calibration: " + path + "}}\n";
+  const std::string yaml =
+      "nodes:\n  cam: {plugin: stereo_image_source, params: {left: l.png, "
+      "right: r.png, calibration: " +
+      path + "}}\n";
   try {
     tether::testing::Harness::graph(yaml);
     FAIL() << "graph with a calibration lacking T was accepted";

@@ -7,6 +7,7 @@
 #include <tether/testing.hpp>
 #include <tether/types.hpp>
 
+#include "graph_run.hpp"
 #include "scratch.hpp"
 #include "stereo_test_util.hpp"
 
@@ -39,9 +40,12 @@ std::string run_error(Harness& h) {
 
 TEST(StereoImageSource, ReadsNumberedPairsInOrder) {
   write_pairs(3, 4, {96, 64});
-  auto h = Harness::node("stereo_image_source",
-                         {{"left", scratch_path("left_%03d.png")}, {"right", scratch_path("right_%03d.png")},
-                          {"first_index", 4}, {"fx", 400.0}, {"baseline_m", 0.1}, {"fps", 10.0}});
+  auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_%03d.png")},
+                                                 {"right", scratch_path("right_%03d.png")},
+                                                 {"first_index", 4},
+                                                 {"fx", 400.0},
+                                                 {"baseline_m", 0.1},
+                                                 {"fps", 10.0}});
   ASSERT_TRUE(h.run()) << h.error();
   const auto pairs = h.outputs<StereoPair>("pair");
   ASSERT_EQ(pairs.size(), 3u);  // 4, 5, 6: until a file is missing
@@ -53,13 +57,19 @@ TEST(StereoImageSource, ReadsNumberedPairsInOrder) {
     EXPECT_EQ(pairs[i]->baseline_m, 0.1);
     EXPECT_EQ(pairs[i].stamp_ns, static_cast<int64_t>(i) * 100'000'000);
   }
+  const auto lefts = h.outputs<Image>("left");  // the left image alone, same stamp
+  ASSERT_EQ(lefts.size(), pairs.size());
+  EXPECT_EQ(lefts[1]->pixels.data, pairs[1]->left.pixels.data);
+  EXPECT_EQ(lefts[1].stamp_ns, pairs[1].stamp_ns);
 }
 
 TEST(StereoImageSource, CountStopsEarlyAndAMissingFileBeforeItIsAnError) {
   write_pairs(0, 3, {64, 48});
   tether::testing::ParamMap ps{{"left", scratch_path("left_%03d.png")},
-                               {"right", scratch_path("right_%03d.png")}, {"fx", 400.0},
-                               {"baseline_m", 0.1}, {"count", 2}};
+                               {"right", scratch_path("right_%03d.png")},
+                               {"fx", 400.0},
+                               {"baseline_m", 0.1},
+                               {"count", 2}};
   auto h = Harness::node("stereo_image_source", ps);
   ASSERT_TRUE(h.run()) << h.error();
   EXPECT_EQ(h.outputs<StereoPair>("pair").size(), 2u);
@@ -70,9 +80,10 @@ TEST(StereoImageSource, CountStopsEarlyAndAMissingFileBeforeItIsAnError) {
 
 TEST(StereoImageSource, OnePairFromPlainFileNames) {
   write_pairs(0, 1, {64, 48});
-  auto h = Harness::node("stereo_image_source",
-                         {{"left", scratch_path("left_000.png")}, {"right", scratch_path("right_000.png")},
-                          {"fx", 300.0}, {"baseline_m", 0.2}});
+  auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
+                                                 {"right", scratch_path("right_000.png")},
+                                                 {"fx", 300.0},
+                                                 {"baseline_m", 0.2}});
   ASSERT_TRUE(h.run()) << h.error();
   ASSERT_EQ(h.outputs<StereoPair>("pair").size(), 1u);
 }
@@ -82,13 +93,15 @@ TEST(StereoImageSource, BadInputIsAClearError) {
   {  // a stray %s must not reach printf
     auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_%s.png")},
                                                    {"right", scratch_path("right_%03d.png")},
-                                                   {"fx", 300.0}, {"baseline_m", 0.2}});
+                                                   {"fx", 300.0},
+                                                   {"baseline_m", 0.2}});
     EXPECT_NE(run_error(h).find("left_%s.png"), std::string::npos) << h.error();
   }
   {
     auto h = Harness::node("stereo_image_source", {{"left", scratch_path("nope_%03d.png")},
                                                    {"right", scratch_path("right_%03d.png")},
-                                                   {"fx", 300.0}, {"baseline_m", 0.2}});
+                                                   {"fx", 300.0},
+                                                   {"baseline_m", 0.2}});
     EXPECT_NE(run_error(h).find("nope_000.png' does not exist"), std::string::npos) << h.error();
   }
   {  // no calibration and no focal length
@@ -100,7 +113,8 @@ TEST(StereoImageSource, BadInputIsAClearError) {
     cv::imwrite(scratch_path("small_r.png"), stereo_test::texture({60, 48}));
     auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
                                                    {"right", scratch_path("small_r.png")},
-                                                   {"fx", 300.0}, {"baseline_m", 0.2}});
+                                                   {"fx", 300.0},
+                                                   {"baseline_m", 0.2}});
     const std::string e = run_error(h);
     EXPECT_NE(e.find("64x48"), std::string::npos) << e;
     EXPECT_NE(e.find("60x48"), std::string::npos) << e;
@@ -109,7 +123,8 @@ TEST(StereoImageSource, BadInputIsAClearError) {
     std::ofstream(scratch_path("junk_r.png")) << "junk";
     auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
                                                    {"right", scratch_path("junk_r.png")},
-                                                   {"fx", 300.0}, {"baseline_m", 0.2}});
+                                                   {"fx", 300.0},
+                                                   {"baseline_m", 0.2}});
     EXPECT_NE(run_error(h).find("junk_r.png"), std::string::npos) << h.error();
   }
 }
@@ -118,23 +133,26 @@ TEST(StereoVideoSource, SplitsSideBySideFramesIntoHalves) {
   const std::string path = scratch_path("sbs.avi");
   const cv::Size half(160, 120);
   {
-    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15, {2 * half.width, half.height});
+    cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 15,
+                      {2 * half.width, half.height});
     ASSERT_TRUE(w.isOpened());
     for (int i = 0; i < 5; ++i) {
       cv::Mat f(half.height, 2 * half.width, CV_8UC3);
-      f.colRange(0, half.width).setTo(cv::Scalar(200, 40, 40));             // left: blue
+      f.colRange(0, half.width).setTo(cv::Scalar(200, 40, 40));               // left: blue
       f.colRange(half.width, 2 * half.width).setTo(cv::Scalar(40, 40, 200));  // right: red
       w.write(f);
     }
   }
-  auto h = Harness::node("stereo_video_source", {{"path", path}, {"fx", 200.0}, {"baseline_m", 0.12}});
+  auto h =
+      Harness::node("stereo_video_source", {{"path", path}, {"fx", 200.0}, {"baseline_m", 0.12}});
   ASSERT_TRUE(h.run()) << h.error();
   const auto pairs = h.outputs<StereoPair>("pair");
   ASSERT_EQ(pairs.size(), 5u);
   for (const auto& p : pairs) {
     ASSERT_EQ(p->left.pixels.size(), half);
     ASSERT_EQ(p->right.pixels.size(), half);
-    const cv::Vec3b l = p->left.pixels.at<cv::Vec3b>(60, 80), r = p->right.pixels.at<cv::Vec3b>(60, 80);
+    const cv::Vec3b l = p->left.pixels.at<cv::Vec3b>(60, 80),
+                    r = p->right.pixels.at<cv::Vec3b>(60, 80);
     EXPECT_GT(l[0], 150);
     EXPECT_LT(l[2], 90);
     EXPECT_GT(r[2], 150);
@@ -151,7 +169,8 @@ TEST(StereoVideoSource, MissingFileIsAClearError) {
 }
 
 TEST(StereoCamera, AMissingDeviceIsNamed) {
-  auto h = Harness::node("stereo_camera", {{"device", "/dev/video97"}, {"fx", 350.0}, {"baseline_m", 0.12}});
+  auto h = Harness::node("stereo_camera",
+                         {{"device", "/dev/video97"}, {"fx", 350.0}, {"baseline_m", 0.12}});
   EXPECT_NE(run_error(h).find("'/dev/video97'"), std::string::npos) << h.error();
 }
 
@@ -159,8 +178,9 @@ TEST(StereoSources, ImagesThroughDepthInAGraph) {
   write_pairs(0, 2, {160, 120});
   const std::string yaml =
       "nodes:\n"
-      "  cam: {plugin: stereo_image_source, params: {left: '" + scratch_path("left_%03d.png") +
-      "', right: '" + scratch_path("right_%03d.png") + "', fx: 400, baseline_m: 0.1}}\n"
+      "  cam: {plugin: stereo_image_source, params: {left: '" +
+      scratch_path("left_%03d.png") + "', right: '" + scratch_path("right_%03d.png") +
+      "', fx: 400, baseline_m: 0.1}}\n"
       "  depth: {plugin: stereo_depth, params: {num_disparities: 16}}\n"
       "edges:\n"
       "  - cam.pair -> depth.pair\n";
@@ -170,4 +190,10 @@ TEST(StereoSources, ImagesThroughDepthInAGraph) {
   ASSERT_EQ(depths.size(), 2u);
   // Shift 8 px, f 400, B 0.1: 5 m in the textured middle.
   EXPECT_NEAR(depths[0]->depth.at<float>(60, 80), 5.0, 0.2);
+}
+
+TEST(StereoGraphs, AloeDepthGraphRuns) {
+  const auto r = tether_test::run_graph_file(std::string(TETHER_SOURCE_DIR) +
+                                             "/graphs/stereo_depth_aloe.yaml");
+  EXPECT_TRUE(r.ok) << r.error;
 }

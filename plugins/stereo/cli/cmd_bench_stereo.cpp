@@ -2,13 +2,12 @@
 // against a truth map beside plain default cv::StereoSGBM in the same run, and medians of its
 // cost over the full frame, on a person-sized ROI and at half resolution, on one core. Prints
 // a JSON line last.
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -32,7 +31,8 @@ struct BenchStereoArgs {
 
 double now_ms() {
   return std::chrono::duration<double, std::milli>(
-             std::chrono::steady_clock::now().time_since_epoch()).count();
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 double median(std::vector<double> v) {
@@ -183,8 +183,8 @@ void run_bench(const BenchStereoArgs& a) {
   const cv::Rect box(person.box);
   const cv::Mat a_roi = roi_disp(box), f_roi = full(box);
   const int both_nan = cv::countNonZero(~(a_roi == a_roi) & ~(f_roi == f_roi));  // NaN
-  const double roi_equal = (cv::countNonZero(a_roi == f_roi) + both_nan) /
-                           static_cast<double>(box.area());
+  const double roi_equal =
+      (cv::countNonZero(a_roi == f_roi) + both_nan) / static_cast<double>(box.area());
 
   stereo::BadPixels node_bad, cv_bad, reduced_bad;
   if (!truth.empty()) {
@@ -194,9 +194,10 @@ void run_bench(const BenchStereoArgs& a) {
   }
   const bool scored = !truth.empty();
   const std::string size = std::to_string(L.cols) + "x" + std::to_string(L.rows);
-  std::cout << "pair " << a.left << " | " << a.right << " at " << size << ", num_disparities "
-            << nd << (a.num_disparities > 0 ? " (given)" : truth.empty() ? " (default)"
-                                                                         : " (covers the truth)")
+  std::cout << "pair " << a.left << " | " << a.right << " at " << size << ", num_disparities " << nd
+            << (a.num_disparities > 0 ? " (given)"
+                : truth.empty()       ? " (default)"
+                                      : " (covers the truth)")
             << ", " << runs << " runs each, one thread\n";
   if (scored)
     std::cout << "bad pixels (>1 px or none), " << node_bad.known << " with truth:\n"
@@ -214,14 +215,14 @@ void run_bench(const BenchStereoArgs& a) {
   auto missing = [&](const stereo::BadPixels& b) {
     return scored ? num(static_cast<double>(b.missing) / b.known) : "null";
   };
-  std::cout << "{\"size\": " << nlohmann::json(size).dump() << ", \"bad_px_rate\": "
-            << rate(node_bad) << ", \"opencv_bad_px_rate\": " << rate(cv_bad)
-            << ", \"full_ms\": " << num(full_ms) << ", \"roi_ms\": " << num(roi_ms)
-            << ", \"reduced_ms\": " << num(reduced_ms) << ", \"num_disparities\": " << nd
-            << ", \"missing_rate\": " << missing(node_bad) << ", \"opencv_missing_rate\": "
-            << missing(cv_bad) << ", \"reduced_bad_px_rate\": " << rate(reduced_bad)
-            << ", \"roi_size\": " << nlohmann::json(std::to_string(box.width) + "x" +
-                                                  std::to_string(box.height)).dump()
+  std::cout << "{\"size\": " << nlohmann::json(size).dump()
+            << ", \"bad_px_rate\": " << rate(node_bad)
+            << ", \"opencv_bad_px_rate\": " << rate(cv_bad) << ", \"full_ms\": " << num(full_ms)
+            << ", \"roi_ms\": " << num(roi_ms) << ", \"reduced_ms\": " << num(reduced_ms)
+            << ", \"num_disparities\": " << nd << ", \"missing_rate\": " << missing(node_bad)
+            << ", \"opencv_missing_rate\": " << missing(cv_bad)
+            << ", \"reduced_bad_px_rate\": " << rate(reduced_bad) << ", \"roi_size\": "
+            << nlohmann::json(std::to_string(box.width) + "x" + std::to_string(box.height)).dump()
             << ", \"roi_equal_frac\": " << num(roi_equal) << ", \"opencv_ms\": " << num(cv_ms[0])
             << ", \"runs\": " << runs << "}" << std::endl;
 }
@@ -237,19 +238,24 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
     bench->require_subcommand(1);
   }
   auto a = std::make_shared<BenchStereoArgs>();
-  auto* c = bench->add_subcommand("stereo", "stereo_depth vs default StereoSGBM: bad pixels "
-                                            "and cost (full, ROI, half size), one core");
+  auto* c = bench->add_subcommand("stereo",
+                                  "stereo_depth vs default StereoSGBM: bad pixels "
+                                  "and cost (full, ROI, half size), one core");
   c->add_option("--left", a->left, "left image of a rectified pair")->required();
   c->add_option("--right", a->right, "right image")->required();
-  c->add_option("--truth", a->truth, "truth disparity of the left image: 8-bit PNG (value, 0 "
-                                     "unknown), 16-bit PNG (value / S, 0 unknown) or PFM "
-                                     "(Middlebury 2014, inf unknown)");
-  c->add_option("--truth-scale", a->truth_scale, "S dividing PNG truth values (default 1 for "
-                                                 "8-bit, 256 for 16-bit as KITTI)")
+  c->add_option("--truth", a->truth,
+                "truth disparity of the left image: 8-bit PNG (value, 0 "
+                "unknown), 16-bit PNG (value / S, 0 unknown) or PFM "
+                "(Middlebury 2014, inf unknown)");
+  c->add_option("--truth-scale", a->truth_scale,
+                "S dividing PNG truth values (default 1 for "
+                "8-bit, 256 for 16-bit as KITTI)")
       ->check(CLI::PositiveNumber);
-  c->add_option("--size", a->size, "scale pair and truth to WxH first (truth disparities "
-                                   "scaled with the width)");
-  c->add_option("--repeat", a->repeat, "runs per timing")->capture_default_str()
+  c->add_option("--size", a->size,
+                "scale pair and truth to WxH first (truth disparities "
+                "scaled with the width)");
+  c->add_option("--repeat", a->repeat, "runs per timing")
+      ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   c->add_option("--num-disparities", a->num_disparities,
                 "search range for both matchers (default: covers the truth, else 64)");

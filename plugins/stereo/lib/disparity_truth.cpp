@@ -64,7 +64,9 @@ void write_pfm(const std::string& path, const cv::Mat& image, bool little_endian
   CV_Assert(image.type() == CV_32FC1);
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error("cannot write PFM '" + path + "'");
-  out << "Pf\n" << image.cols << " " << image.rows << "\n" << (little_endian ? "-1.0" : "1.0") << "\n";
+  out << "Pf\n"
+      << image.cols << " " << image.rows << "\n"
+      << (little_endian ? "-1.0" : "1.0") << "\n";
   const bool swap = little_endian != host_little_endian();
   std::vector<char> row(image.cols * sizeof(float));
   for (int y = image.rows - 1; y >= 0; --y) {
@@ -88,14 +90,17 @@ cv::Mat load_disparity_truth(const std::string& path, double scale) {
     if (raw.channels() != 1)
       throw std::runtime_error("truth '" + path + "' is a colour PFM (PF); a disparity map is Pf");
     truth = raw;
-    truth.setTo(std::numeric_limits<float>::quiet_NaN(), ~(raw < std::numeric_limits<float>::infinity()));
+    truth.setTo(std::numeric_limits<float>::quiet_NaN(),
+                ~(raw < std::numeric_limits<float>::infinity()));
   } else {
     const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
     if (raw.empty())
       throw std::runtime_error("truth '" + path + "' is not a readable image (PNG or PFM)");
     if (raw.channels() != 1 || (raw.depth() != CV_8U && raw.depth() != CV_16U))
-      throw std::runtime_error("truth '" + path + "' must be an 8- or 16-bit single-channel PNG "
-                               "(got " + std::to_string(raw.channels()) + " channels, depth " +
+      throw std::runtime_error("truth '" + path +
+                               "' must be an 8- or 16-bit single-channel PNG "
+                               "(got " +
+                               std::to_string(raw.channels()) + " channels, depth " +
                                std::to_string(raw.depth()) + ")");
     const double s = scale > 0 ? scale : (raw.depth() == CV_16U ? 256.0 : 1.0);
     raw.convertTo(truth, CV_32F, 1.0 / s);

@@ -62,8 +62,7 @@ StereoCalibration StereoCalibration::load(const std::string& path) {
   c.M1 = read_matrix(fs, path, "M1", "3x3 left camera matrix", is3x3);
   c.D1 = read_matrix(fs, path, "D1", "1x4, 1x5, 1x8, 1x12 or 1x14 left distortion", is_distortion);
   c.M2 = read_matrix(fs, path, "M2", "3x3 right camera matrix", is3x3);
-  c.D2 = read_matrix(fs, path, "D2", "1x4, 1x5, 1x8, 1x12 or 1x14 right distortion",
-                     is_distortion);
+  c.D2 = read_matrix(fs, path, "D2", "1x4, 1x5, 1x8, 1x12 or 1x14 right distortion", is_distortion);
   c.R = read_matrix(fs, path, "R", "3x3 rotation", is3x3);
   c.T = read_matrix(fs, path, "T", "3x1 translation in metres", is_vec3).reshape(1, 3);
   for (const auto* key : {"M1", "M2"}) {

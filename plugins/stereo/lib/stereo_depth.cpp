@@ -34,8 +34,8 @@ std::string DisparitySettings::check() const {
   if (algorithm == "bm" && (block_size < 5 || block_size > 51))
     return bad("block_size", std::to_string(block_size), "must be 5..51 for bm");
   if (p1 < 0 || p2 < 0 || (p2 > 0 && p2 <= p1))
-    return bad("p2", std::to_string(p2), "must be greater than p1 (" + std::to_string(p1) +
-                                             "), or both 0 for the defaults");
+    return bad("p2", std::to_string(p2),
+               "must be greater than p1 (" + std::to_string(p1) + "), or both 0 for the defaults");
   if (!(scale > 0.05 && scale <= 1.0))
     return bad("scale", std::to_string(scale), "must be in (0.05, 1]");
   if (roi_margin < 0) return bad("roi_margin", std::to_string(roi_margin), "must be >= 0");
@@ -73,9 +73,9 @@ cv::Ptr<cv::StereoMatcher> DisparityEstimator::matcher_for(int channels) const {
                                               : cv::StereoSGBM::MODE_SGBM;
     const int p1 = s_.p1 > 0 ? s_.p1 : 8 * channels * bs * bs;
     const int p2 = s_.p2 > 0 ? s_.p2 : 32 * channels * bs * bs;
-    matchers_[slot] = cv::StereoSGBM::create(min_d_, nd_, bs, p1, p2, s_.disp12_max_diff,
-                                             s_.pre_filter_cap, s_.uniqueness_ratio,
-                                             s_.speckle_window_size, s_.speckle_range, mode);
+    matchers_[slot] =
+        cv::StereoSGBM::create(min_d_, nd_, bs, p1, p2, s_.disp12_max_diff, s_.pre_filter_cap,
+                               s_.uniqueness_ratio, s_.speckle_window_size, s_.speckle_range, mode);
   }
   return matchers_[slot];
 }
@@ -144,7 +144,8 @@ cv::Mat DisparityEstimator::compute(const cv::Mat& left, const cv::Mat& right, c
   cv::Rect roi_s;
   if (roi.area() > 0) {
     const cv::Rect r = roi & image;
-    const int x0 = static_cast<int>(std::floor(r.x * fx)), y0 = static_cast<int>(std::floor(r.y * fy));
+    const int x0 = static_cast<int>(std::floor(r.x * fx)),
+              y0 = static_cast<int>(std::floor(r.y * fy));
     const int x1 = static_cast<int>(std::ceil((r.x + r.width) * fx));
     const int y1 = static_cast<int>(std::ceil((r.y + r.height) * fy));
     roi_s = cv::Rect(x0, y0, x1 - x0, y1 - y0);
@@ -162,8 +163,8 @@ cv::Mat DisparityEstimator::compute(const cv::Mat& left, const cv::Mat& right, c
   return full;
 }
 
-cv::Mat disparity_to_depth(const cv::Mat& disparity, double f, double baseline_m,
-                           double min_depth, double max_depth) {
+cv::Mat disparity_to_depth(const cv::Mat& disparity, double f, double baseline_m, double min_depth,
+                           double max_depth) {
   CV_Assert(disparity.type() == CV_32F);
   cv::Mat depth(disparity.size(), CV_32F);
   const double fB = f * baseline_m;

@@ -14,17 +14,17 @@ struct DisparitySettings {
   std::string mode = "sgbm_3way";  ///< SGBM: sgbm | hh | sgbm_3way | hh4
   int num_disparities = 64;        ///< multiple of 16, at full resolution
   int min_disparity = 0;
-  int block_size = 5;              ///< odd; SGBM 1..11, BM 5..51
-  int p1 = 0, p2 = 0;              ///< SGBM penalties; 0: 8*cn*bs^2 and 32*cn*bs^2
-  int uniqueness_ratio = 5;        ///< percent margin of the best cost over the second
-  int speckle_window_size = 100;   ///< largest blob (px) removed as a speckle; 0: off
-  int speckle_range = 2;           ///< disparity step (px) that splits blobs
-  int disp12_max_diff = -1;        ///< left-right check tolerance (px); < 0: off
+  int block_size = 5;             ///< odd; SGBM 1..11, BM 5..51
+  int p1 = 0, p2 = 0;             ///< SGBM penalties; 0: 8*cn*bs^2 and 32*cn*bs^2
+  int uniqueness_ratio = 5;       ///< percent margin of the best cost over the second
+  int speckle_window_size = 100;  ///< largest blob (px) removed as a speckle; 0: off
+  int speckle_range = 2;          ///< disparity step (px) that splits blobs
+  int disp12_max_diff = -1;       ///< left-right check tolerance (px); < 0: off
   int pre_filter_cap = 63;
-  int texture_threshold = 10;      ///< BM only
-  bool pad_left = true;            ///< give the left num_disparities columns a disparity
-  double scale = 1.0;              ///< compute at this fraction of the resolution
-  int roi_margin = 32;             ///< px computed around a ROI (plus num_disparities left)
+  int texture_threshold = 10;  ///< BM only
+  bool pad_left = true;        ///< give the left num_disparities columns a disparity
+  double scale = 1.0;          ///< compute at this fraction of the resolution
+  int roi_margin = 32;         ///< px computed around a ROI (plus num_disparities left)
 
   /// Empty when valid, else what is wrong, naming the parameter and its value.
   std::string check() const;

@@ -27,8 +27,8 @@ StereoPairBuilder::StereoPairBuilder(RigParams rig) : rig_(std::move(rig)) {
   if (!(rig_.fx > 0) || !(rig_.baseline_m > 0))
     throw std::invalid_argument(
         "no `calibration` file, so `fx` (focal length, px) and `baseline_m` must be set and "
-        "positive; got fx " + std::to_string(rig_.fx) + ", baseline_m " +
-        std::to_string(rig_.baseline_m));
+        "positive; got fx " +
+        std::to_string(rig_.fx) + ", baseline_m " + std::to_string(rig_.baseline_m));
 }
 
 void StereoPairBuilder::split_side_by_side(const cv::Mat& frame, cv::Mat& left, cv::Mat& right) {
@@ -58,8 +58,8 @@ StereoPair StereoPairBuilder::make(cv::Mat left, cv::Mat right, const std::strin
   if (calibration_) {
     if (!rectifier_) rectifier_ = std::make_unique<StereoRectifier>(*calibration_, left.size());
     if (left.size() != rectifier_->size())
-      throw std::runtime_error(frame_id + ": frame size changed from " +
-                               wxh(rectifier_->size()) + " to " + wxh(left.size()));
+      throw std::runtime_error(frame_id + ": frame size changed from " + wxh(rectifier_->size()) +
+                               " to " + wxh(left.size()));
     cv::Mat l, r;
     rectifier_->rectify(left, right, l, r);
     left = l;

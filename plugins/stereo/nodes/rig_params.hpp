@@ -19,7 +19,8 @@ inline void declare_rig_params(Spec& s, RigParams* rig) {
   s.param("cx", &rig->cx, -1.0, "principal point x, px (< 0: image centre)");
   s.param("cy", &rig->cy, -1.0, "principal point y, px (< 0: image centre)");
   s.param("baseline_m", &rig->baseline_m, 0.0,
-          "distance between the cameras, m (without calibration; required then)").min(0);
+          "distance between the cameras, m (without calibration; required then)")
+      .min(0);
   // Read here, not only in start(): `tether check` then reports a missing or malformed file
   // with the key at fault before anything runs.
   const std::string calibration = s.config<std::string>("calibration", "");

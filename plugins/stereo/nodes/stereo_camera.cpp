@@ -18,6 +18,9 @@ class StereoCamera : public Node {
     s.doc("Side-by-side UVC stereo camera (V4L2): each frame split into left and right half.");
     s.own_thread();  // blocks on the device
     out_ = s.output<StereoPair>("pair", "left and right half (bgr8) with intrinsics, baseline");
+    left_out_ = s.output<Image>("left",
+                                "the pair's rectified left image alone (same stamp), "
+                                "for nodes that take an Image");
     s.param("device", &device_, "/dev/video0", "V4L2 device path, or its index (\"0\")");
     s.param("width", &width_, 1344,
             "width of the whole side-by-side frame (ZED: 1344 = 2 x 672 for 672x376)")
@@ -33,8 +36,8 @@ class StereoCamera : public Node {
     const bool index = !device_.empty() && std::all_of(device_.begin(), device_.end(), [](char c) {
       return std::isdigit(static_cast<unsigned char>(c));
     });
-    const bool ok = index ? cap_.open(std::stoi(device_), cv::CAP_V4L2)
-                          : cap_.open(device_, cv::CAP_V4L2);
+    const bool ok =
+        index ? cap_.open(std::stoi(device_), cv::CAP_V4L2) : cap_.open(device_, cv::CAP_V4L2);
     if (!ok || !cap_.isOpened())
       throw std::runtime_error("cannot open stereo camera '" + device_ +
                                "' over V4L2: is it connected, and readable by this user "
@@ -53,20 +56,24 @@ class StereoCamera : public Node {
       throw std::runtime_error("stereo camera '" + device_ + "' delivers " +
                                std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
                                " frames, not the " + std::to_string(width_) + "x" +
-                               std::to_string(height_) + " asked for: set width and height to "
+                               std::to_string(height_) +
+                               " asked for: set width and height to "
                                "a mode it supports (v4l2-ctl --list-formats-ext)");
     cv::Mat l, r;
     StereoPairBuilder::split_side_by_side(frame, l, r);
     StereoPair pair = builder_->make(l.clone(), r.clone(), device_);  // the driver reuses frame
     ctx.set_stamp(now_ns());
     ++sent_;
+    Image left = pair.left;
     ctx.send(out_, std::move(pair));
+    ctx.send(left_out_, std::move(left));
   }
 
   void stop() override { cap_.release(); }
 
  private:
   Output<StereoPair> out_;
+  Output<Image> left_out_;
   std::string device_;
   RigParams rig_;
   std::unique_ptr<StereoPairBuilder> builder_;

@@ -60,10 +60,14 @@ class FramePattern {
 class StereoImageSource : public Node {
  public:
   void declare(Spec& s) override {
-    s.doc("Left/right image files (printf patterns such as left_%03d.png, or one pair of plain "
-          "file names) as rectified StereoPairs.");
+    s.doc(
+        "Left/right image files (printf patterns such as left_%03d.png, or one pair of plain "
+        "file names) as rectified StereoPairs.");
     s.own_thread();  // reads files
     out_ = s.output<StereoPair>("pair", "left and right image (bgr8) with intrinsics, baseline");
+    left_out_ = s.output<Image>("left",
+                                "the pair's rectified left image alone (same stamp), "
+                                "for nodes that take an Image");
     s.param("left", &left_, "", "left images: a pattern such as left_%03d.png, or one file")
         .required();
     s.param("right", &right_, "", "right images, as `left`").required();
@@ -82,14 +86,16 @@ class StereoImageSource : public Node {
     lp_ = FramePattern("left", left_);
     rp_ = FramePattern("right", right_);
     if (lp_.numbered() != rp_.numbered())
-      throw std::invalid_argument("`left` and `right` must both be patterns or both be files "
-                                  "(got '" + left_ + "' and '" + right_ + "')");
+      throw std::invalid_argument(
+          "`left` and `right` must both be patterns or both be files "
+          "(got '" +
+          left_ + "' and '" + right_ + "')");
     if (!lp_.numbered()) count_ = 1;
     for (const auto& [side, p] : {std::pair{"left", &lp_}, std::pair{"right", &rp_}})
       if (!std::filesystem::is_regular_file(p->name(first_)))
-        throw std::runtime_error(std::string(side) + " image '" + p->name(first_) +
-                                 "' does not exist" +
-                                 (lp_.numbered() ? " (first_index " + std::to_string(first_) + ")" : ""));
+        throw std::runtime_error(
+            std::string(side) + " image '" + p->name(first_) + "' does not exist" +
+            (lp_.numbered() ? " (first_index " + std::to_string(first_) + ")" : ""));
     builder_ = std::make_unique<StereoPairBuilder>(rig_);
     period_ns_ = static_cast<int64_t>(1e9 / fps_);
     t0_ns_ = now_ns();
@@ -116,11 +122,14 @@ class StereoImageSource : public Node {
     ctx.set_stamp(sent_ * period_ns_);
     ++index_;
     ++sent_;
+    Image left = pair.left;
     ctx.send(out_, std::move(pair));
+    ctx.send(left_out_, std::move(left));
   }
 
  private:
   Output<StereoPair> out_;
+  Output<Image> left_out_;
   std::string left_, right_;
   FramePattern lp_, rp_;
   RigParams rig_;

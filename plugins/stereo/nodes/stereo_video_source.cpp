@@ -16,6 +16,9 @@ class StereoVideoSource : public Node {
     s.doc("Side-by-side stereo video file (left half | right half) as rectified StereoPairs.");
     s.own_thread();  // decodes files
     out_ = s.output<StereoPair>("pair", "left and right half (bgr8) with intrinsics, baseline");
+    left_out_ = s.output<Image>("left",
+                                "the pair's rectified left image alone (same stamp), "
+                                "for nodes that take an Image");
     s.param("path", &path_, "", "side-by-side video file").required();
     s.param("fps", &fps_, 0.0, "rate of stamps and pacing (0: the file's)").range(0, 1000);
     s.param("realtime", &realtime_, false, "pace frames to the rate; false: as fast as possible");
@@ -52,13 +55,16 @@ class StereoVideoSource : public Node {
     StereoPair pair = builder_->make(l, r, path_);
     ctx.set_stamp(sent_ * period_ns_);
     ++sent_;
+    Image left = pair.left;
     ctx.send(out_, std::move(pair));
+    ctx.send(left_out_, std::move(left));
   }
 
   void stop() override { cap_.release(); }
 
  private:
   Output<StereoPair> out_;
+  Output<Image> left_out_;
   std::string path_;
   RigParams rig_;
   std::unique_ptr<StereoPairBuilder> builder_;
