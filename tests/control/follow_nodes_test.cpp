@@ -3,15 +3,16 @@
 // with a unicycle robot integrated here, a person walking an L-shaped corridor round a
 // corner and out of sight.
 #include <gtest/gtest.h>
+#include <tether/testing.hpp>
+#include <tether/types.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <string>
-#include <tether/testing.hpp>
-#include <tether/types.hpp>
 #include <vector>
 
 #include "odometry.hpp"
@@ -294,6 +295,12 @@ TEST(FollowSupervisor, ReplicatesThePathRoundTheCornerThenSearchesAndStops) {
   EXPECT_LT(distance(r.robot[search], r.last_seen), 0.3)
       << "robot (" << r.robot[search].x << ", " << r.robot[search].y << "), last seen ("
       << r.last_seen.x << ", " << r.last_seen.y << ")";
+  size_t replicate = 0;
+  while (r.states[replicate].mode != FollowMode::Replicating) ++replicate;
+  std::printf("closed loop: last seen (%.3f, %.3f) at %.2f s; replicating from %.2f s, "
+              "searching from %.2f s at %.3f m from it; stopped at %.3f m\n",
+              r.last_seen.x, r.last_seen.y, r.last_seen_t, r.times[replicate], r.times[search],
+              distance(r.robot[search], r.last_seen), distance(r.robot.back(), r.last_seen));
   // The replicated path went round the corner: the robot reached the second leg.
   EXPECT_GT(r.last_seen.y, 0.1);
   // It turned on the spot through the search angle, then stopped there for good.
@@ -322,6 +329,8 @@ TEST(FollowSupervisor, FindsThePersonAgainAfterTheCornerAndFollows) {
   // integral that let it keep pace with the walking person carries it past D when the person
   // stops (about 0.25 m with the default gains), and it never reverses by default.
   const cv::Point2d end = person.at(40);
+  std::printf("closed loop: found again, ends %.3f m from the person\n",
+              distance(r.robot.back(), end));
   EXPECT_GT(distance(r.robot.back(), end), 0.6);
   EXPECT_LT(distance(r.robot.back(), end), 1.2);
   EXPECT_GT(r.robot.back().y, 1.5);

@@ -1,11 +1,11 @@
 // The follower's state and path in a log: follow_supervisor's FollowerState and Path2D
 // outputs through mcap_recorder, their schemas, and their JSON read back.
 #include <gtest/gtest.h>
+#include <tether/testing.hpp>
+#include <tether/types.hpp>
 
 #include <set>
 #include <string>
-#include <tether/testing.hpp>
-#include <tether/types.hpp>
 
 #include "mcap_reader.hpp"
 #include "message_codec.hpp"

@@ -4,10 +4,11 @@
 // every mode, so one set of speed/acceleration limits shapes the command across switches.
 #pragma once
 
+#include <tether/types.hpp>
+
 #include <cstddef>
 #include <optional>
 #include <string>
-#include <tether/types.hpp>
 
 #include "pi_follow_law.hpp"
 #include "pure_pursuit.hpp"

@@ -2,8 +2,9 @@
 // with deadbands, anti-windup and the speed/acceleration limits of control_laws.hpp.
 #pragma once
 
-#include <string>
 #include <tether/types.hpp>
+
+#include <string>
 
 #include "control_laws.hpp"
 

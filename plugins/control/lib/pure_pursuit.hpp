@@ -2,10 +2,11 @@
 // through a point `lookahead` ahead along the path, and stops at the path's last point.
 #pragma once
 
-#include <cstddef>
 #include <opencv2/core/types.hpp>
-#include <string>
 #include <tether/types.hpp>
+
+#include <cstddef>
+#include <string>
 #include <vector>
 
 namespace tether::control {

@@ -8,10 +8,11 @@
 // frame.
 #pragma once
 
-#include <cstddef>
-#include <deque>
 #include <opencv2/core/types.hpp>
 #include <tether/types.hpp>
+
+#include <cstddef>
+#include <deque>
 
 namespace tether::control {
 

@@ -3,13 +3,14 @@
 // that gives Xmid and the bearing (parameters, or the camera info of an optional depth input).
 #pragma once
 
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
+
 #include <cmath>
 #include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <tether/plugin.hpp>
-#include <tether/types.hpp>
 
 #include "control_laws.hpp"
 #include "pi_follow_law.hpp"

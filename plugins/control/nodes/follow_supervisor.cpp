@@ -2,14 +2,14 @@
 // following while the target is seen (the law of pi_follow), replication of the target's
 // stored path once it has been unseen for lost_timeout, a turn on the spot at the path's
 // end, and a stop when that finds nothing. Its state and path are outputs for recording.
-#include "follow_supervisor.hpp"
-
-#include <memory>
 #include <tether/plugin.hpp>
 #include <tether/types.hpp>
 
+#include <memory>
+
 #include "control_params.hpp"
 #include "follow_params.hpp"
+#include "follow_supervisor.hpp"
 
 namespace tether::control {
 

@@ -1,10 +1,11 @@
 // odometry_integrator: dead reckoning for a base or simulator that gives no pose: integrates
 // each VelocityCommand over the time to the next (zero-order hold) along the unicycle's arc.
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <tether/plugin.hpp>
-#include <tether/types.hpp>
 
 #include "odometry.hpp"
 
