@@ -234,11 +234,13 @@ struct LoopRun {
 
 /// 20 Hz closed loop: the supervisor's command drives a unicycle for 50 ms, whose pose is the
 /// next odometry message.
-LoopRun closed_loop(const Person& person, double seconds) {
+/// `odometry_gain`: the wheel odometry reads distances and turns this many times their true
+/// size (the paper: errors under 4% on smooth floors); the robot moves truly.
+LoopRun closed_loop(const Person& person, double seconds, double odometry_gain = 1.0) {
   Harness h =
       Harness::node("follow_supervisor", params({{"image_width", "640"}, {"hfov_deg", "90"}}));
   LoopRun r;
-  OdometryPose pose;
+  OdometryPose pose, odometry;
   VelocityCommand last;
   const double T = 0.05;
   for (int k = 0; k * T < seconds; ++k) {
@@ -247,7 +249,7 @@ LoopRun closed_loop(const Person& person, double seconds) {
     const cv::Point2d p = person.at(t);
     const Target target = observe(pose, p, person.gone(t));
     if (target.present) r.last_seen = p, r.last_seen_t = t;
-    h.feed("odometry", pose, stamp);
+    h.feed("odometry", odometry, stamp);
     h.feed("target", target, stamp);
     if (!h.run()) {
       ADD_FAILURE() << h.error();
@@ -272,6 +274,8 @@ LoopRun closed_loop(const Person& person, double seconds) {
     r.states.push_back(st);
     r.times.push_back(t);
     pose = control::integrate_unicycle(pose, c.linear, c.angular, T);
+    odometry = control::integrate_unicycle(odometry, c.linear * odometry_gain,
+                                           c.angular * odometry_gain, T);
     r.robot.push_back(pose);
   }
   return r;
@@ -313,6 +317,21 @@ TEST(FollowSupervisor, ReplicatesThePathRoundTheCornerThenSearchesAndStops) {
   EXPECT_LE(r.max_v, 1.0 + 1e-9);
   EXPECT_LE(r.max_w, 1.2 + 1e-9);
   EXPECT_LE(r.max_dv, 0.8 * 0.05 + 1e-9);
+}
+
+TEST(FollowSupervisor, ReplicationToleratesFourPercentOdometryError) {
+  for (double gain : {0.96, 1.04}) {
+    Person person;
+    person.vanish_after = 9.0;
+    const LoopRun r = closed_loop(person, 60, gain);
+    ASSERT_FALSE(r.robot.empty());
+    ASSERT_EQ(r.modes.back(), FollowMode::Stopped) << gain;
+    size_t search = 0;
+    while (r.states[search].mode != FollowMode::Searching) ++search;
+    std::printf("closed loop, odometry x%.2f: searching at %.3f m from the last sighting\n", gain,
+                distance(r.robot[search], r.last_seen));
+    EXPECT_LT(distance(r.robot[search], r.last_seen), 0.3) << gain;
+  }
 }
 
 TEST(FollowSupervisor, FindsThePersonAgainAfterTheCornerAndFollows) {
