@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -33,6 +34,14 @@ double now_ms() {
   return std::chrono::duration<double, std::milli>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+// CPU time of this process: on a machine shared with other work it shows the cost the
+// wall clock hides behind waiting for a core.
+double cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
 }
 
 double median(std::vector<double> v) {
@@ -155,19 +164,21 @@ void run_bench(const BenchStereoArgs& a) {
     cv_disp.setTo(std::numeric_limits<float>::quiet_NaN(), d16 < 0);
   }
 
+  // Medians of wall-clock and CPU time per pair.
   auto time_runs = [&](const testing::ParamMap& ps, const Window* w, cv::Mat* out) {
     DepthRun run(ps);
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     for (int i = 0; i < runs; ++i) {
-      const double t0 = now_ms();
+      const double t0 = now_ms(), c0 = cpu_ms();
       cv::Mat d = run.run(pair, w);
       ms.push_back(now_ms() - t0);
+      cpu.push_back(cpu_ms() - c0);
       if (i == 0 && out) *out = d;
     }
-    return median(ms);
+    return std::pair{median(ms), median(cpu)};
   };
   cv::Mat full, roi_disp, reduced;
-  double full_ms = 0, roi_ms = 0, reduced_ms = 0;
+  std::pair<double, double> full_ms, roi_ms, reduced_ms;
   Window person;  // a person at 1-2 m: a quarter of the width, three quarters of the height
   person.box = cv::Rect2d(L.cols * 3.0 / 8, L.rows / 8.0, L.cols / 4.0, L.rows * 3.0 / 4);
   try {
@@ -206,10 +217,13 @@ void run_bench(const BenchStereoArgs& a) {
               << "  default StereoSGBM  " << cv_bad.rate() << " (no estimate "
               << static_cast<double>(cv_bad.missing) / cv_bad.known << ")\n"
               << "  stereo_depth half   " << reduced_bad.rate() << "\n";
-  std::cout << "stereo_depth full frame  median " << full_ms << " ms\n"
-            << "stereo_depth ROI " << box.width << "x" << box.height << "  median " << roi_ms
-            << " ms (equal to the full frame on " << roi_equal * 100 << "% of the ROI)\n"
-            << "stereo_depth half size   median " << reduced_ms << " ms\n"
+  std::cout << "stereo_depth full frame  median " << full_ms.first << " ms (CPU " << full_ms.second
+            << " ms)\n"
+            << "stereo_depth ROI " << box.width << "x" << box.height << "  median " << roi_ms.first
+            << " ms (CPU " << roi_ms.second << " ms; equal to the full frame on " << roi_equal * 100
+            << "% of the ROI)\n"
+            << "stereo_depth half size   median " << reduced_ms.first << " ms (CPU "
+            << reduced_ms.second << " ms)\n"
             << "default StereoSGBM       " << cv_ms[0] << " ms (one run)\n";
   auto rate = [&](const stereo::BadPixels& b) { return scored ? num(b.rate()) : "null"; };
   auto missing = [&](const stereo::BadPixels& b) {
@@ -217,14 +231,18 @@ void run_bench(const BenchStereoArgs& a) {
   };
   std::cout << "{\"size\": " << nlohmann::json(size).dump()
             << ", \"bad_px_rate\": " << rate(node_bad)
-            << ", \"opencv_bad_px_rate\": " << rate(cv_bad) << ", \"full_ms\": " << num(full_ms)
-            << ", \"roi_ms\": " << num(roi_ms) << ", \"reduced_ms\": " << num(reduced_ms)
-            << ", \"num_disparities\": " << nd << ", \"missing_rate\": " << missing(node_bad)
+            << ", \"opencv_bad_px_rate\": " << rate(cv_bad)
+            << ", \"full_ms\": " << num(full_ms.first) << ", \"roi_ms\": " << num(roi_ms.first)
+            << ", \"reduced_ms\": " << num(reduced_ms.first) << ", \"num_disparities\": " << nd
+            << ", \"missing_rate\": " << missing(node_bad)
             << ", \"opencv_missing_rate\": " << missing(cv_bad)
             << ", \"reduced_bad_px_rate\": " << rate(reduced_bad) << ", \"roi_size\": "
             << nlohmann::json(std::to_string(box.width) + "x" + std::to_string(box.height)).dump()
             << ", \"roi_equal_frac\": " << num(roi_equal) << ", \"opencv_ms\": " << num(cv_ms[0])
-            << ", \"runs\": " << runs << "}" << std::endl;
+            << ", \"full_cpu_ms\": " << num(full_ms.second)
+            << ", \"roi_cpu_ms\": " << num(roi_ms.second)
+            << ", \"reduced_cpu_ms\": " << num(reduced_ms.second) << ", \"runs\": " << runs << "}"
+            << std::endl;
 }
 
 }  // namespace

@@ -104,7 +104,7 @@ cv::Mat DisparityEstimator::compute_working(const cv::Mat& left, const cv::Mat& 
   // read the parent image beyond `inside`).
   cv::copyMakeBorder(left(inside), l, 0, 0, pad, 0, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
   cv::copyMakeBorder(right(inside), r, 0, 0, pad, 0, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
-  if (s_.algorithm == "bm" && l.channels() != 1) {
+  if ((s_.algorithm == "bm" || s_.grey) && l.channels() != 1) {
     cv::cvtColor(l, l, cv::COLOR_BGR2GRAY);
     cv::cvtColor(r, r, cv::COLOR_BGR2GRAY);
   }

@@ -23,6 +23,7 @@ struct DisparitySettings {
   int pre_filter_cap = 63;
   int texture_threshold = 10;  ///< BM only
   bool pad_left = true;        ///< give the left num_disparities columns a disparity
+  bool grey = true;            ///< SGBM on grey (about 25 % faster than on bgr)
   double scale = 1.0;          ///< compute at this fraction of the resolution
   int roi_margin = 32;         ///< px computed around a ROI (plus num_disparities left)
 

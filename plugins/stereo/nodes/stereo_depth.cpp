@@ -76,6 +76,10 @@ class StereoDepthNode : public Node {
     s.param("texture_threshold", &d.texture_threshold, 10, "bm: least texture for a match")
         .range(0, 10000)
         .on_change(rebuild);
+    s.param("grey", &d.grey, true,
+            "match grey images (false: SGBM on all three colour channels, about 25 % slower "
+            "for a slightly lower bad-pixel rate); bm is always grey")
+        .on_change(rebuild);
     s.param("pad_left", &d.pad_left, true,
             "pad the images on the left so that the left num_disparities columns get a "
             "disparity too (false: NaN there, as plain OpenCV)");
