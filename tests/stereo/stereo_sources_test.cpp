@@ -197,3 +197,36 @@ TEST(StereoGraphs, AloeDepthGraphRuns) {
                                              "/graphs/stereo_depth_aloe.yaml");
   EXPECT_TRUE(r.ok) << r.error;
 }
+
+TEST(StereoImageSource, CalibrationGivesIntrinsicsAndBaseline) {
+  write_pairs(0, 1, {96, 64});
+  const std::string cal = scratch_path("rig.yaml");
+  {
+    cv::FileStorage fs(cal, cv::FileStorage::WRITE);
+    const cv::Mat K = (cv::Mat_<double>(3, 3) << 300, 0, 47.5, 0, 300, 31.5, 0, 0, 1);
+    fs << "M1" << K << "D1" << cv::Mat::zeros(1, 5, CV_64F) << "M2" << K << "D2"
+       << cv::Mat::zeros(1, 5, CV_64F) << "R" << cv::Mat::eye(3, 3, CV_64F) << "T"
+       << (cv::Mat_<double>(3, 1) << -0.12, 0, 0) << "image_size" << std::vector<int>{96, 64};
+  }
+  // fx and baseline_m of the parameters are not used when a calibration is given.
+  auto h = Harness::node("stereo_image_source",
+                         {{"left", scratch_path("left_000.png")},
+                          {"right", scratch_path("right_000.png")},
+                          {"calibration", cal},
+                          {"fx", 999.0},
+                          {"baseline_m", 9.0}});
+  ASSERT_TRUE(h.run()) << h.error();
+  const auto pairs = h.outputs<StereoPair>("pair");
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_NEAR(pairs[0]->left.camera.fx, 300, 1e-6);
+  EXPECT_NEAR(pairs[0]->right.camera.fx, 300, 1e-6);
+  EXPECT_NEAR(pairs[0]->baseline_m, 0.12, 1e-9);
+  // A calibration for another size is refused with both sizes.
+  write_pairs(0, 1, {80, 64});
+  auto h2 = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
+                                                  {"right", scratch_path("right_000.png")},
+                                                  {"calibration", cal}});
+  const std::string e = run_error(h2);
+  EXPECT_NE(e.find("80x64"), std::string::npos) << e;
+  EXPECT_NE(e.find("96x64"), std::string::npos) << e;
+}
