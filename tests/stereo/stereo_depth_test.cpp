@@ -158,6 +158,14 @@ TEST(StereoDepth, FullFrameWindowAndNoWindowComputeEverything) {
   const cv::Mat full = run_node(h, p, &all, 2);
   EXPECT_EQ(equal_fraction(none, full), 1.0);
   EXPECT_GT(cv::countNonZero(none == none), 0.8 * none.total());
+  // Windows the node cannot use: outside the image, empty, NaN.
+  int64_t stamp = 3;
+  for (const cv::Rect2d box : {cv::Rect2d(500, 500, 40, 40), cv::Rect2d(10, 10, 0, 0),
+                               cv::Rect2d(std::nan(""), 10, 20, 20)}) {
+    Window w;
+    w.box = box;
+    EXPECT_EQ(equal_fraction(run_node(h, p, &w, stamp++), none), 1.0) << box;
+  }
 }
 
 TEST(StereoDepth, HalfResolutionGivesFullSizeDepthInFullResolutionPixels) {

@@ -125,7 +125,12 @@ class StereoDepthNode : public Node {
     cv::Rect roi;
     if (roi_) {
       const auto w = ctx.get(window_);
-      if (w && !w->full_frame) {
+      const auto finite = [](const cv::Rect2d& b) {
+        return std::abs(b.x) < 1e6 && std::abs(b.y) < 1e6 && b.width > 0 && b.width < 1e6 &&
+               b.height > 0 && b.height < 1e6;  // also false for NaN
+      };
+      // A window that is empty, absurd or outside the image: the whole frame.
+      if (w && !w->full_frame && finite(w->box)) {
         const cv::Rect2d& b = w->box;
         roi = cv::Rect(
             cv::Point(static_cast<int>(std::floor(b.x)), static_cast<int>(std::floor(b.y))),
