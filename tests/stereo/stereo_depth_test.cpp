@@ -204,6 +204,20 @@ TEST(StereoDepth, HalfResolutionInsideAWindow) {
   EXPECT_GT(close_fraction(roi(box), full(box)), 0.95);
 }
 
+TEST(StereoDepth, ImagesNarrowerThanTheSearchRangeGiveNoDepthNotACrash) {
+  // OpenCV 4.6's SGBM aborts the process on such images; the node must not call it.
+  const StereoPair p = shifted_pair({64, 48}, 4, 500, 0.1);
+  for (const char* mode : {"sgbm_3way", "sgbm", "hh", "hh4"}) {
+    auto h = Harness::node("stereo_depth",
+                           {{"num_disparities", 128}, {"pad_left", false}, {"mode", mode}});
+    const cv::Mat d = run_node(h, p, nullptr, 1);
+    EXPECT_EQ(cv::countNonZero(d == d), 0) << mode;
+  }
+  auto h = Harness::node("stereo_depth",
+                         {{"num_disparities", 128}, {"algorithm", "bm"}, {"pad_left", false}});
+  EXPECT_EQ(cv::countNonZero(run_node(h, p, nullptr, 1) == run_node(h, p, nullptr, 2)), 0);
+}
+
 TEST(StereoDepth, BadInputIsAClearError) {
   // Unknown algorithm: refused like a graph file, with the name.
   try {

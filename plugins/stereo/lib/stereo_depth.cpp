@@ -108,6 +108,12 @@ cv::Mat DisparityEstimator::compute_working(const cv::Mat& left, const cv::Mat& 
     cv::cvtColor(l, l, cv::COLOR_BGR2GRAY);
     cv::cvtColor(r, r, cv::COLOR_BGR2GRAY);
   }
+  const cv::Rect out = roi.area() > 0 ? (roi & image) : image;
+  cv::Mat canvas(left.size(), CV_32F, cv::Scalar(kNaN));
+  // No column of the region can reach a match: nothing to compute (and OpenCV 4.6's SGBM
+  // aborts the process on such an image instead of throwing).
+  if (l.cols <= std::max(0, min_d_ + nd_) + s_.block_size / 2 || l.rows <= s_.block_size)
+    return canvas;
   cv::Mat d16;
   try {
     matcher_for(l.channels())->compute(l, r, d16);
@@ -118,8 +124,6 @@ cv::Mat DisparityEstimator::compute_working(const cv::Mat& left, const cv::Mat& 
   d16.convertTo(d, CV_32F, 1.0 / 16);
   // Unmatched pixels come back as (min_disparity - 1) * 16.
   d.setTo(kNaN, d16 < min_d_ * 16);
-  const cv::Rect out = roi.area() > 0 ? (roi & image) : image;
-  cv::Mat canvas(left.size(), CV_32F, cv::Scalar(kNaN));
   d(cv::Rect(out.x - c.x, out.y - c.y, out.width, out.height)).copyTo(canvas(out));
   return canvas;
 }
