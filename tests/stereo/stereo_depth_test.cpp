@@ -218,6 +218,38 @@ TEST(StereoDepth, ImagesNarrowerThanTheSearchRangeGiveNoDepthNotACrash) {
   EXPECT_EQ(cv::countNonZero(run_node(h, p, nullptr, 1) == run_node(h, p, nullptr, 2)), 0);
 }
 
+TEST(StereoDepth, RandomSettingsSizesAndWindowsNeverCrash) {
+  // Seeded: sizes down to 1 px, negative disparities, windows across the border, both
+  // matchers and every SGBM mode, padding and half resolution. Each gives a full-size map.
+  cv::RNG rng(20261217);
+  const char* modes[] = {"sgbm_3way", "sgbm", "hh", "hh4"};
+  for (int i = 0; i < 600; ++i) {
+    const int w = rng.uniform(1, 200), h = rng.uniform(1, 50);
+    cv::Mat l(h, w, CV_8UC3), r(h, w, CV_8UC3);
+    rng.fill(l, cv::RNG::UNIFORM, 0, 255);
+    rng.fill(r, cv::RNG::UNIFORM, 0, 255);
+    stereo::DisparitySettings s;
+    const bool bm = rng.uniform(0, 4) == 0;
+    s.algorithm = bm ? "bm" : "sgbm";
+    s.mode = modes[rng.uniform(0, 4)];
+    s.block_size = bm ? 5 + 2 * rng.uniform(0, 8) : 1 + 2 * rng.uniform(0, 6);
+    s.num_disparities = 16 * rng.uniform(1, 6);
+    s.min_disparity = rng.uniform(-20, 20);
+    s.pad_left = rng.uniform(0, 2) == 1;
+    s.roi_margin = rng.uniform(0, 20);
+    s.scale = rng.uniform(0, 3) == 0 ? 0.5 : 1.0;
+    cv::Rect roi;
+    if (rng.uniform(0, 2))
+      roi = cv::Rect(rng.uniform(-10, w + 10), rng.uniform(-10, h + 10), rng.uniform(0, 50),
+                     rng.uniform(0, 30));
+    const stereo::DisparityEstimator e(s);
+    cv::Mat d;
+    ASSERT_NO_THROW(d = e.compute(l, r, roi)) << i << ": " << w << "x" << h << " " << s.algorithm
+                                              << " " << s.mode << " nd " << s.num_disparities;
+    ASSERT_EQ(d.size(), l.size());
+  }
+}
+
 TEST(StereoDepth, BadInputIsAClearError) {
   // Unknown algorithm: refused like a graph file, with the name.
   try {

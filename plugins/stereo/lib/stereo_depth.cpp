@@ -85,10 +85,12 @@ cv::Rect DisparityEstimator::matched_region(cv::Rect roi, cv::Size size) const {
   const cv::Rect image(0, 0, size.width, size.height);
   const cv::Rect r = roi.area() > 0 ? (roi & image) : image;
   const int m = roi.area() > 0 ? s_.roi_margin : 0;
-  // A pixel x matches x - d for d up to min_d + nd - 1: that many columns more on the left.
-  const int x0 = std::max(-pad, r.x - (min_d_ + nd_) - m);
+  // A pixel x matches x - d for d in [min_d, min_d + nd): that many columns more on the left
+  // (and on the right for negative disparities).
+  const int left_reach = std::max(0, min_d_ + nd_), right_reach = std::max(0, -min_d_);
+  const int x0 = std::max(-pad, r.x - left_reach - m);
   const int y0 = std::max(0, r.y - m);
-  const int x1 = std::min(size.width, r.x + r.width + m);
+  const int x1 = std::min(size.width, r.x + r.width + right_reach + m);
   const int y1 = std::min(size.height, r.y + r.height + m);
   return {x0, y0, x1 - x0, y1 - y0};
 }
@@ -112,8 +114,8 @@ cv::Mat DisparityEstimator::compute_working(const cv::Mat& left, const cv::Mat& 
   cv::Mat canvas(left.size(), CV_32F, cv::Scalar(kNaN));
   // No column of the region can reach a match: nothing to compute (and OpenCV 4.6's SGBM
   // aborts the process on such an image instead of throwing).
-  if (l.cols <= std::max(0, min_d_ + nd_) + s_.block_size / 2 || l.rows <= s_.block_size)
-    return canvas;
+  const int matchable = l.cols + std::min(min_d_, 0) - std::max(min_d_ + nd_, 0);
+  if (matchable <= s_.block_size || l.rows <= s_.block_size) return canvas;
   cv::Mat d16;
   try {
     matcher_for(l.channels())->compute(l, r, d16);
@@ -141,8 +143,10 @@ cv::Mat DisparityEstimator::compute(const cv::Mat& left, const cv::Mat& right, c
   if (roi.area() > 0 && (roi & image).area() == 0) roi = {};  // outside the frame: search it all
   if (s_.scale == 1.0) return compute_working(left, right, roi);
   cv::Mat ls, rs;
-  cv::resize(left, ls, cv::Size(), s_.scale, s_.scale, cv::INTER_AREA);
-  cv::resize(right, rs, ls.size(), 0, 0, cv::INTER_AREA);
+  const cv::Size small(std::max(1, cvRound(left.cols * s_.scale)),
+                       std::max(1, cvRound(left.rows * s_.scale)));
+  cv::resize(left, ls, small, 0, 0, cv::INTER_AREA);
+  cv::resize(right, rs, small, 0, 0, cv::INTER_AREA);
   const double fx = static_cast<double>(ls.cols) / left.cols;
   const double fy = static_cast<double>(ls.rows) / left.rows;
   cv::Rect roi_s;
