@@ -16,7 +16,7 @@ namespace tether::cnn {
 
 struct TrackerConfig {
   NetConfig net;
-  double search_scale = 2.5;      ///< search region / box size, per side
+  double search_scale = 2.0;      ///< search region / box size, per side
   double found_threshold = 0.5;   ///< class-1 response needed to call it found
   double missing_after_s = 0.5;   ///< below threshold this long: missing mode (whole frame)
   double refind_threshold = 0.9;  ///< response that ends missing mode (a whole-frame scan
@@ -41,7 +41,7 @@ struct TrackerConfig {
   double scale_penalty = 0.2;     ///< logit margin taken off a scaled box's score
   double size_rate = 0.5;         ///< how far the box size moves to the best scale
   double motion_penalty = 1.0;    ///< logit margin off per (offset / box diagonal)^2
-  double velocity_rate = 0.5;     ///< constant-velocity search centre: EMA weight (0: off)
+  double velocity_rate = 0.1;     ///< constant-velocity search centre: EMA weight (0: off)
   bool scale_from_depth = true;   ///< with depth: box size = init size * init depth / depth
 };
 

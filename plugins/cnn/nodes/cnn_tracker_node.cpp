@@ -37,7 +37,7 @@ class CnnTrackerNode : public Node {
     s.param("patch_height", &c_.net.patch_h, 32, "px: the box is resampled to this height")
         .range(16, 128);
     s.param("patch_width", &c_.net.patch_w, 16, "px: ... and this width").range(16, 128);
-    s.param("search_scale", &c_.search_scale, 2.5, "search region / box size, per side")
+    s.param("search_scale", &c_.search_scale, 2.0, "search region / box size, per side")
         .range(1.2, 8)
         .on_change(retune);
     s.param("learning_rate", &c_.net.learning_rate, 1e-3, "Adam step size").range(1e-6, 1);
@@ -91,7 +91,7 @@ class CnnTrackerNode : public Node {
             "logit margin off per (offset / box diagonal)^2")
         .min(0)
         .on_change(retune);
-    s.param("velocity_rate", &c_.velocity_rate, 0.5, "search centre moves on at the person's "
+    s.param("velocity_rate", &c_.velocity_rate, 0.1, "search centre moves on at the person's "
                                                      "velocity (EMA weight; 0: last position)")
         .range(0, 1);
     s.param("scale_from_depth", &c_.scale_from_depth, true,
