@@ -88,6 +88,8 @@ TEST(Pfm, BadFilesAreClearErrors) {
   EXPECT_NE(err("Pf\n2 2\n0\n").find("scale"), std::string::npos);
   EXPECT_NE(err("Pf\n4 4\n-1.0\n" + std::string(10, '\0')).find("truncated"), std::string::npos);
   EXPECT_NE(err("").find("empty"), std::string::npos);
+  // A header asking for 40 GB is refused before anything is allocated.
+  EXPECT_NE(err("Pf\n100000 100000\n-1.0\n").find("truncated"), std::string::npos);
 }
 
 TEST(Truth, PfmInfinityIsUnknown) {

@@ -43,6 +43,12 @@ cv::Mat read_pfm(const std::string& path) {
   in.get();
   const int channels = magic == "PF" ? 3 : 1;
   const size_t row_bytes = static_cast<size_t>(w) * channels * sizeof(float);
+  // Checked before allocating: a damaged header must not ask for gigabytes.
+  const auto data_bytes = static_cast<std::uintmax_t>(row_bytes) * h;
+  const auto here = static_cast<std::uintmax_t>(in.tellg());
+  if (std::filesystem::file_size(path) < here + data_bytes)
+    throw pfm_error(path, "is truncated: " + std::to_string(w) + "x" + std::to_string(h) +
+                              " needs " + std::to_string(data_bytes) + " bytes of data");
   cv::Mat out(h, w, CV_32FC(channels));
   const bool swap = (scale < 0) != host_little_endian();
   std::vector<char> row(row_bytes);
