@@ -209,12 +209,11 @@ TEST(StereoImageSource, CalibrationGivesIntrinsicsAndBaseline) {
        << (cv::Mat_<double>(3, 1) << -0.12, 0, 0) << "image_size" << std::vector<int>{96, 64};
   }
   // fx and baseline_m of the parameters are not used when a calibration is given.
-  auto h = Harness::node("stereo_image_source",
-                         {{"left", scratch_path("left_000.png")},
-                          {"right", scratch_path("right_000.png")},
-                          {"calibration", cal},
-                          {"fx", 999.0},
-                          {"baseline_m", 9.0}});
+  auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
+                                                 {"right", scratch_path("right_000.png")},
+                                                 {"calibration", cal},
+                                                 {"fx", 999.0},
+                                                 {"baseline_m", 9.0}});
   ASSERT_TRUE(h.run()) << h.error();
   const auto pairs = h.outputs<StereoPair>("pair");
   ASSERT_EQ(pairs.size(), 1u);
@@ -229,4 +228,53 @@ TEST(StereoImageSource, CalibrationGivesIntrinsicsAndBaseline) {
   const std::string e = run_error(h2);
   EXPECT_NE(e.find("80x64"), std::string::npos) << e;
   EXPECT_NE(e.find("96x64"), std::string::npos) << e;
+}
+
+namespace {
+
+// Stands in for a tracker: after each depth image, the window the next frame is searched in.
+class FixedWindow : public Node {
+ public:
+  void declare(Spec& s) override {
+    in_ = s.input<DepthImage>("depth", "depth");
+    out_ = s.output<Window>("window", "search window");
+  }
+  void process(Context& ctx) override {
+    Window w;
+    w.box = cv::Rect2d(40, 30, 60, 50);
+    ctx.send(out_, w);
+  }
+  Input<DepthImage> in_;
+  Output<Window> out_;
+};
+
+}  // namespace
+
+TETHER_PLUGIN(FixedWindow, "test_fixed_window")
+
+TEST(StereoGraphs, WindowFedBackOnADelayedEdge) {
+  write_pairs(0, 3, {160, 120});
+  const std::string yaml =
+      "nodes:\n"
+      "  cam: {plugin: stereo_image_source, params: {left: '" +
+      scratch_path("left_%03d.png") + "', right: '" + scratch_path("right_%03d.png") +
+      "', fx: 400, baseline_m: 0.1}}\n"
+      "  depth: {plugin: stereo_depth, params: {num_disparities: 16}}\n"
+      "  track: {plugin: test_fixed_window}\n"
+      "edges:\n"
+      "  - cam.pair -> depth.pair\n"
+      "  - depth.depth -> track.depth\n"
+      "  - {from: track.window, to: depth.window, delayed: true}\n";
+  auto h = Harness::graph(yaml);
+  ASSERT_TRUE(h.run()) << h.error();
+  const auto depths = h.outputs<DepthImage>("depth.depth");
+  ASSERT_EQ(depths.size(), 3u);
+  auto known = [](const cv::Mat& d) { return cv::countNonZero(d == d); };
+  // The first frame has no window yet: all of it; then only the 60x50 window.
+  EXPECT_GT(known(depths[0]->depth), 60 * 50 * 2);
+  for (size_t i = 1; i < depths.size(); ++i) {
+    EXPECT_LE(known(depths[i]->depth), 60 * 50) << i;
+    EXPECT_GT(known(depths[i]->depth), 60 * 50 * 0.8) << i;
+    EXPECT_NEAR(depths[i]->depth.at<float>(55, 70), 5.0, 0.2);
+  }
 }
