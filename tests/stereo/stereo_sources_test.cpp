@@ -2,6 +2,7 @@
 // side-by-side video, a calibration applied on the way; and the errors of bad input.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <tether/testing.hpp>
@@ -17,6 +18,16 @@ using tether_test::scratch_path;
 
 namespace {
 
+// A file in this test's own folder: the test cases of this program may also run in one
+// process, one after the other, and must not see each other's pairs.
+std::string pair_path(const std::string& name) {
+  const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir =
+      scratch_path(std::string(t->test_suite_name()) + "." + t->name());
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
 // Pair i: left and right textures that differ per frame, written as left_00i.png etc.
 void write_pairs(int first, int n, cv::Size size) {
   for (int i = first; i < first + n; ++i) {
@@ -26,8 +37,8 @@ void write_pairs(int first, int n, cv::Size size) {
     char ln[64], rn[64];
     std::snprintf(ln, sizeof ln, "left_%03d.png", i);
     std::snprintf(rn, sizeof rn, "right_%03d.png", i);
-    cv::imwrite(scratch_path(ln), l);
-    cv::imwrite(scratch_path(rn), r);
+    cv::imwrite(pair_path(ln), l);
+    cv::imwrite(pair_path(rn), r);
   }
 }
 
@@ -40,8 +51,8 @@ std::string run_error(Harness& h) {
 
 TEST(StereoImageSource, ReadsNumberedPairsInOrder) {
   write_pairs(3, 4, {96, 64});
-  auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_%03d.png")},
-                                                 {"right", scratch_path("right_%03d.png")},
+  auto h = Harness::node("stereo_image_source", {{"left", pair_path("left_%03d.png")},
+                                                 {"right", pair_path("right_%03d.png")},
                                                  {"first_index", 4},
                                                  {"fx", 400.0},
                                                  {"baseline_m", 0.1},
@@ -65,8 +76,8 @@ TEST(StereoImageSource, ReadsNumberedPairsInOrder) {
 
 TEST(StereoImageSource, CountStopsEarlyAndAMissingFileBeforeItIsAnError) {
   write_pairs(0, 3, {64, 48});
-  tether::testing::ParamMap ps{{"left", scratch_path("left_%03d.png")},
-                               {"right", scratch_path("right_%03d.png")},
+  tether::testing::ParamMap ps{{"left", pair_path("left_%03d.png")},
+                               {"right", pair_path("right_%03d.png")},
                                {"fx", 400.0},
                                {"baseline_m", 0.1},
                                {"count", 2}};
@@ -80,8 +91,8 @@ TEST(StereoImageSource, CountStopsEarlyAndAMissingFileBeforeItIsAnError) {
 
 TEST(StereoImageSource, OnePairFromPlainFileNames) {
   write_pairs(0, 1, {64, 48});
-  auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
-                                                 {"right", scratch_path("right_000.png")},
+  auto h = Harness::node("stereo_image_source", {{"left", pair_path("left_000.png")},
+                                                 {"right", pair_path("right_000.png")},
                                                  {"fx", 300.0},
                                                  {"baseline_m", 0.2}});
   ASSERT_TRUE(h.run()) << h.error();
@@ -91,27 +102,27 @@ TEST(StereoImageSource, OnePairFromPlainFileNames) {
 TEST(StereoImageSource, BadInputIsAClearError) {
   write_pairs(0, 1, {64, 48});
   {  // a stray %s must not reach printf
-    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_%s.png")},
-                                                   {"right", scratch_path("right_%03d.png")},
+    auto h = Harness::node("stereo_image_source", {{"left", pair_path("left_%s.png")},
+                                                   {"right", pair_path("right_%03d.png")},
                                                    {"fx", 300.0},
                                                    {"baseline_m", 0.2}});
     EXPECT_NE(run_error(h).find("left_%s.png"), std::string::npos) << h.error();
   }
   {
     auto h = Harness::node("stereo_image_source", {{"left", scratch_path("nope_%03d.png")},
-                                                   {"right", scratch_path("right_%03d.png")},
+                                                   {"right", pair_path("right_%03d.png")},
                                                    {"fx", 300.0},
                                                    {"baseline_m", 0.2}});
     EXPECT_NE(run_error(h).find("nope_000.png' does not exist"), std::string::npos) << h.error();
   }
   {  // no calibration and no focal length
-    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_%03d.png")},
-                                                   {"right", scratch_path("right_%03d.png")}});
+    auto h = Harness::node("stereo_image_source", {{"left", pair_path("left_%03d.png")},
+                                                   {"right", pair_path("right_%03d.png")}});
     EXPECT_NE(run_error(h).find("baseline_m"), std::string::npos) << h.error();
   }
   {  // left and right of different sizes
     cv::imwrite(scratch_path("small_r.png"), stereo_test::texture({60, 48}));
-    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
+    auto h = Harness::node("stereo_image_source", {{"left", pair_path("left_000.png")},
                                                    {"right", scratch_path("small_r.png")},
                                                    {"fx", 300.0},
                                                    {"baseline_m", 0.2}});
@@ -121,7 +132,7 @@ TEST(StereoImageSource, BadInputIsAClearError) {
   }
   {  // a file that is not an image
     std::ofstream(scratch_path("junk_r.png")) << "junk";
-    auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
+    auto h = Harness::node("stereo_image_source", {{"left", pair_path("left_000.png")},
                                                    {"right", scratch_path("junk_r.png")},
                                                    {"fx", 300.0},
                                                    {"baseline_m", 0.2}});
@@ -179,7 +190,7 @@ TEST(StereoSources, ImagesThroughDepthInAGraph) {
   const std::string yaml =
       "nodes:\n"
       "  cam: {plugin: stereo_image_source, params: {left: '" +
-      scratch_path("left_%03d.png") + "', right: '" + scratch_path("right_%03d.png") +
+      pair_path("left_%03d.png") + "', right: '" + pair_path("right_%03d.png") +
       "', fx: 400, baseline_m: 0.1}}\n"
       "  depth: {plugin: stereo_depth, params: {num_disparities: 16}}\n"
       "edges:\n"
@@ -209,8 +220,8 @@ TEST(StereoImageSource, CalibrationGivesIntrinsicsAndBaseline) {
        << (cv::Mat_<double>(3, 1) << -0.12, 0, 0) << "image_size" << std::vector<int>{96, 64};
   }
   // fx and baseline_m of the parameters are not used when a calibration is given.
-  auto h = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
-                                                 {"right", scratch_path("right_000.png")},
+  auto h = Harness::node("stereo_image_source", {{"left", pair_path("left_000.png")},
+                                                 {"right", pair_path("right_000.png")},
                                                  {"calibration", cal},
                                                  {"fx", 999.0},
                                                  {"baseline_m", 9.0}});
@@ -222,8 +233,8 @@ TEST(StereoImageSource, CalibrationGivesIntrinsicsAndBaseline) {
   EXPECT_NEAR(pairs[0]->baseline_m, 0.12, 1e-9);
   // A calibration for another size is refused with both sizes.
   write_pairs(0, 1, {80, 64});
-  auto h2 = Harness::node("stereo_image_source", {{"left", scratch_path("left_000.png")},
-                                                  {"right", scratch_path("right_000.png")},
+  auto h2 = Harness::node("stereo_image_source", {{"left", pair_path("left_000.png")},
+                                                  {"right", pair_path("right_000.png")},
                                                   {"calibration", cal}});
   const std::string e = run_error(h2);
   EXPECT_NE(e.find("80x64"), std::string::npos) << e;
@@ -257,7 +268,7 @@ TEST(StereoGraphs, WindowFedBackOnADelayedEdge) {
   const std::string yaml =
       "nodes:\n"
       "  cam: {plugin: stereo_image_source, params: {left: '" +
-      scratch_path("left_%03d.png") + "', right: '" + scratch_path("right_%03d.png") +
+      pair_path("left_%03d.png") + "', right: '" + pair_path("right_%03d.png") +
       "', fx: 400, baseline_m: 0.1}}\n"
       "  depth: {plugin: stereo_depth, params: {num_disparities: 16}}\n"
       "  track: {plugin: test_fixed_window}\n"
