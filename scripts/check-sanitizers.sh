@@ -60,6 +60,10 @@ if [ "$which" = tsan ] || [ "$which" = all ]; then
   configure build-tsan thread
   tsan_tests=(framework_test faults_test node_faults_test sink_faults_test record_graph_test
               record_crash_test)
+  # The CNN tracker's training-thread weight swaps, when libtorch is installed (plugins/cnn).
+  if [ -e /usr/lib/x86_64-linux-gnu/cmake/Torch/TorchConfig.cmake ]; then
+    tsan_tests+=(cnn_weight_swap_test)
+  fi
   cmake --build build-tsan -j "$jobs" --target "${tsan_tests[@]}" fault_child tether_core_nodes \
     tether_record tether_sinks tether_control
   export TETHER_PLUGIN_PATH=$PWD/build-tsan/lib/tether TSAN_OPTIONS="halt_on_error=1 suppressions=$PWD/scripts/tsan.supp"

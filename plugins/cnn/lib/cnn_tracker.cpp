@@ -153,8 +153,21 @@ void CnnTracker::init(const cv::Mat& bgr, const cv::Mat& depth, const cv::Rect2d
   TrainingSet set;
   const auto negs = sample_negative_boxes(box, search_region(1.0), image_size_,
                                           config_.negatives, config_.negative_max_iou, rng_);
+  // The copies are jittered by less than the dense search's stride, so that the network
+  // also fires on the person between two window positions and after a small change of size.
+  const double fx = patch.width / box.width, fy = patch.height / box.height;
+  std::uniform_real_distribution<double> shift(-config_.init_jitter, config_.init_jitter);
+  std::uniform_real_distribution<double> resize(-0.03, 0.03);
   for (std::size_t i = 0; i < negs.size(); ++i) {
-    set.patches.push_back(positive);
+    if (i == 0 || config_.init_jitter <= 0) {
+      set.patches.push_back(positive);
+    } else {
+      const double k = 1 + resize(rng_);
+      const double w = box.width * k, h = box.height * k;
+      const double cx = box.x + box.width / 2 + shift(rng_) * kScoreStride / fx;
+      const double cy = box.y + box.height / 2 + shift(rng_) * kScoreStride / fy;
+      set.patches.push_back(region_input(bgr, depth, {cx - w / 2, cy - h / 2, w, h}, patch));
+    }
     set.labels.push_back(1);
   }
   for (const auto& b : negs) {
