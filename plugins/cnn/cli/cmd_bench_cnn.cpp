@@ -124,7 +124,8 @@ void run_bench(const BenchCnnArgs& a) {
   spdlog::info("bench cnn: {} frames of {} at {}x{}, model {}", frames.size(), source, w, h, a.model);
 
   auto run_cnn = [&](bool lockstep, std::vector<double>& frame_ms, std::vector<double>& score_ms,
-                     double& updates_per_s, std::vector<double>& step_ms, int& found) {
+                     double& updates_per_s, std::vector<double>& step_ms, int& found,
+                     double& mean_fps) {
     cnn::TrackerConfig c;
     c.net.kind = kind;
     c.lockstep = lockstep;
@@ -139,16 +140,17 @@ void run_bench(const BenchCnnArgs& a) {
       score_ms.push_back(t.last_score_ms());
       found += r.present;
     }
+    mean_fps = (frames.size() - 1) / ((now_ms() - t0) / 1000);  // waits for rounds included
     t.net().wait();
     const double total_s = (now_ms() - t0) / 1000;
     updates_per_s = (t.net().rounds_done() - rounds0) / total_s;
     step_ms = t.net().step_ms_history();
   };
   std::vector<double> frame_ms, score_ms, step_ms, ls_frame_ms, ls_score_ms, ls_step_ms;
-  double ups = 0, ls_ups = 0;
+  double ups = 0, ls_ups = 0, mean_fps = 0, ls_mean_fps = 0;
   int found = 0, ls_found = 0;
-  run_cnn(a.lockstep, frame_ms, score_ms, ups, step_ms, found);
-  run_cnn(!a.lockstep, ls_frame_ms, ls_score_ms, ls_ups, ls_step_ms, ls_found);
+  run_cnn(a.lockstep, frame_ms, score_ms, ups, step_ms, found, mean_fps);
+  run_cnn(!a.lockstep, ls_frame_ms, ls_score_ms, ls_ups, ls_step_ms, ls_found, ls_mean_fps);
 
   auto time_tracker = [&](cv::Ptr<cv::Tracker> tr) {
     std::vector<double> ms;
@@ -180,7 +182,8 @@ void run_bench(const BenchCnnArgs& a) {
             << num(median(step_ms)) << ", \"updates_per_s\": " << num(ups) << ", \"csrt_fps\": "
             << num(1000 / csrt_ms) << ", \"kcf_fps\": " << num(1000 / kcf_ms)
             << ", \"training\": \"" << mode << "\", \"cnn_other_mode_fps\": " << num(other_fps)
-            << ", \"frames\": " << frames.size() - 1 << ", \"cnn_found\": " << found << "}"
+            << ", \"cnn_fps_overall\": " << num(mean_fps) << ", \"cnn_other_mode_fps_overall\": "
+            << num(ls_mean_fps) << ", \"frames\": " << frames.size() - 1 << ", \"cnn_found\": " << found << "}"
             << std::endl;
 }
 

@@ -31,7 +31,7 @@ struct TrackerConfig {
   double negative_max_iou = 0.3;  ///< a class-0 box overlaps the target at most this much
   int hard_negatives = 10;        ///< of the n class-0 patches, this many are the best-scoring
                                   ///< windows away from the target in the last frame
-  double init_jitter = 0.25;      ///< first-frame class-1 copies shifted by up to this many
+  double init_jitter = 0.1;       ///< first-frame class-1 copies shifted by up to this many
                                   ///< score strides and resized by up to 3% (0: exact copies)
   double init_accuracy = 0.98;
   int init_max_steps = 300;

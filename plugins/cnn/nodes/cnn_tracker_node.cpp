@@ -65,7 +65,7 @@ class CnnTrackerNode : public Node {
                                                        "that must be within the tolerance")
         .range(0, 1)
         .on_change(retune);
-    s.param("init_jitter", &c_.init_jitter, 0.25, "first-frame class-1 copies shifted by up to "
+    s.param("init_jitter", &c_.init_jitter, 0.1, "first-frame class-1 copies shifted by up to "
                                                  "this many score strides, resized by up to 3%")
         .range(0, 4);
     s.param("pool_size", &c_.pool_size, 50, "class-1 FIFO length").range(1, 1000);
