@@ -118,8 +118,18 @@ cv::Point2d CnnTracker::predicted_center() const {
 
 cv::Rect2d CnnTracker::search_region(double scale) const {
   const double w = size_.width * scale, h = size_.height * scale;
-  if (missing_)  // the whole frame, with half a box of margin so edge windows exist
-    return {-w / 2, -h / 2, image_size_.width + w, image_size_.height + h};
+  if (missing_) {
+    // The whole frame, with half a box of margin so edge windows exist; when it would cost
+    // more than missing_scan_px resampled pixels, one of n overlapping vertical strips per
+    // frame in turn, so that a frame in missing mode costs about as much as any other.
+    const cv::Rect2d all(-w / 2, -h / 2, image_size_.width + w, image_size_.height + h);
+    const double px = all.width * (config_.net.patch_w / w) * all.height * (config_.net.patch_h / h);
+    const int n = std::max(1, static_cast<int>(std::ceil(px / std::max(1.0, config_.missing_scan_px))));
+    if (n == 1) return all;
+    const double step = (all.width - w) / n;
+    const int i = static_cast<int>(scan_index_ % n);
+    return {all.x + i * step, all.y, step + w, all.height};
+  }
   const double sw = config_.search_scale * w, sh = config_.search_scale * h;
   const cv::Point2d c = predicted_center();
   return {c.x - sw / 2, c.y - sh / 2, sw, sh};
@@ -334,6 +344,7 @@ TrackResult CnnTracker::track(const cv::Mat& bgr, const cv::Mat& depth, double t
                        size_.width * s, size_.height * s);
   }
   last_score_ms_ = now_ms() - t0;
+  if (missing_) ++scan_index_;
 
   r.present = best > -1e29 &&
               r.response >= (missing_ ? std::max(config_.found_threshold, config_.refind_threshold)
@@ -367,7 +378,8 @@ TrackResult CnnTracker::track(const cv::Mat& bgr, const cv::Mat& depth, double t
     r.box = {c.x - size_.width / 2, c.y - size_.height / 2, size_.width, size_.height};
   }
   r.missing_mode = missing_;
-  r.next_search = search_region(std::pow(config_.scale_step, half));
+  r.next_search = missing_ ? cv::Rect2d(0, 0, image_size_.width, image_size_.height)
+                           : search_region(std::pow(config_.scale_step, half));
   return r;
 }
 

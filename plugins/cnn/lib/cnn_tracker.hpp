@@ -19,6 +19,8 @@ struct TrackerConfig {
   double search_scale = 2.0;      ///< search region / box size, per side
   double found_threshold = 0.5;   ///< class-1 response needed to call it found
   double missing_after_s = 0.5;   ///< below threshold this long: missing mode (whole frame)
+  double missing_scan_px = 60000;   ///< missing mode: most resampled pixels scored per frame;
+                                    ///< a larger frame is scanned in strips, one per frame
   double refind_threshold = 0.9;  ///< response that ends missing mode (a whole-frame scan
                                   ///< meets more look-alikes than a local search)
   double depth_tolerance_m = 0.25;
@@ -101,7 +103,7 @@ class CnnTracker {
   double depth_ref_ = 0, init_depth_ = 0;
   double last_found_t_ = 0, now_t_ = 0;
   cv::Size image_size_;
-  long frame_ = 0, swap_due_ = -1;
+  long frame_ = 0, swap_due_ = -1, scan_index_ = 0;
   int updates_ = 0;
   std::vector<std::pair<float, cv::Rect2d>> scored_;  ///< last frame's windows at scale 1
   double last_score_ms_ = 0;

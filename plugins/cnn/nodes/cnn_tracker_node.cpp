@@ -52,6 +52,10 @@ class CnnTrackerNode : public Node {
                                                          "whole frame is scanned")
         .min(0)
         .on_change(retune);
+    s.param("missing_scan_px", &c_.missing_scan_px, 60000.0,
+            "missing mode: most resampled pixels scored per frame (more: the frame is scanned "
+            "in strips, one per frame)")
+        .min(1000);
     s.param("refind_threshold", &c_.refind_threshold, 0.9, "response that ends missing mode "
                                                            "(whole-frame scans meet more "
                                                            "look-alikes)")
