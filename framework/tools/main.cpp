@@ -4,6 +4,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <cstring>
 
 #include "tether/cli.hpp"
@@ -37,9 +38,37 @@ spdlog::level::level_enum early_log_level(int argc, char** argv) {
   return log_level(verbose, quiet);
 }
 
+// Loading the plugins can take a second (libtorch). A SIGINT or SIGTERM meanwhile must not be
+// lost: a shell starts background jobs with SIGINT ignored, so until `run` installs its own
+// handler a signal there would be dropped and the graph would then run for ever. Signals in
+// that time are held here and end the process once loading is done.
+volatile std::sig_atomic_t g_startup_signal = 0;
+struct sigaction g_old_int {}, g_old_term {};
+
+void hold_signal(int sig) { g_startup_signal = sig; }
+
+void hold_startup_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = hold_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &g_old_int);
+  sigaction(SIGTERM, &sa, &g_old_term);
+}
+
+// Back to what the process was started with; a signal that came while loading ends it.
+void release_startup_signals() {
+  sigaction(SIGINT, &g_old_int, nullptr);
+  sigaction(SIGTERM, &g_old_term, nullptr);
+  if (g_startup_signal != 0) {
+    spdlog::info("signal {} while starting: not running", static_cast<int>(g_startup_signal));
+    std::_Exit(128 + g_startup_signal);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  hold_startup_signals();
   auto logger = spdlog::stderr_color_mt("tether");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
@@ -73,6 +102,7 @@ int main(int argc, char** argv) {
     }
   }
 
+  release_startup_signals();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -63,9 +63,14 @@ nodes:
 edges:
   - clock.tick -> sink.in
 YAML
+# Signals go in once the run has started (loading the plugins may take a second or more).
+started() {
+  for _ in $(seq 1 300); do grep -q "running" "$work/out" && return 0; sleep 0.1; done
+  fail "run did not start: $(cat "$work/out")"
+}
 "$tether" run "$work/endless.yaml" > "$work/out" 2>&1 &
 pid=$!
-sleep 1
+started; sleep 0.3
 kill -INT $pid
 set +e; wait $pid; rc=$?; set -e
 [ $rc -eq 130 ] || fail "SIGINT exit $rc: $(cat "$work/out")"
@@ -75,9 +80,26 @@ grep -q "stop requested" "$work/out" || fail "no stop message"
 # SIGTERM stops it the same way, with the conventional 128 + 15.
 "$tether" run "$work/endless.yaml" > "$work/out" 2>&1 &
 pid=$!
-sleep 1
+started; sleep 0.3
 kill -TERM $pid
 set +e; wait $pid; rc=$?; set -e
 [ $rc -eq 143 ] || fail "SIGTERM exit $rc: $(cat "$work/out")"
 grep -q "sink: .* messages" "$work/out" || fail "sink not stopped on SIGTERM: $(cat "$work/out")"
+
+# A SIGINT while tether is still starting (loading plugins: libtorch takes most of a second)
+# is not lost: this shell starts background jobs with SIGINT ignored, and before tether held
+# such a signal the graph then ran for ever. The signal goes in as soon as tether catches it
+# (before main() nothing can; Linux shows it in /proc/PID/status).
+"$tether" run "$work/endless.yaml" > "$work/out" 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do
+  caught=$(awk '/^SigCgt:/ {print $2}' /proc/$pid/status 2>/dev/null || true)
+  [ -n "$caught" ] && [ $(( 0x$caught & 2 )) -ne 0 ] && break
+  sleep 0.01
+done
+kill -INT $pid
+for _ in $(seq 1 100); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done
+if kill -0 $pid 2>/dev/null; then kill -KILL $pid; fail "SIGINT at start-up was lost: still running after 10 s"; fi
+set +e; wait $pid; rc=$?; set -e
+[ $rc -eq 130 ] || fail "SIGINT at start-up: exit $rc: $(cat "$work/out")"
 echo "cli: all checks passed"
