@@ -6,5 +6,8 @@ tether_add_test(colour_graphs_test SOURCES colour_graphs_test.cpp LIBRARIES open
   LABELS slow)
 # The command test runs build/bin/tether.
 add_dependencies(eval_command_test tether_cli)
-tether_add_test(stereo_cnn_follow_graph_test SOURCES stereo_cnn_follow_graph_test.cpp
-  LIBRARIES opencv_imgcodecs opencv_imgproc LABELS slow)
+# graphs/stereo_cnn_follow.yaml needs the CNN family, which is skipped without libtorch.
+if(TARGET cnn_tracker)
+  tether_add_test(stereo_cnn_follow_graph_test SOURCES stereo_cnn_follow_graph_test.cpp
+    LIBRARIES opencv_imgcodecs opencv_imgproc LABELS slow)
+endif()
