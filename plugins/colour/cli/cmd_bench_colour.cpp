@@ -18,6 +18,7 @@
 #include <tether/types.hpp>
 
 #include "tether/cli.hpp"
+#include "tether/cli_bench.hpp"
 #include "kalman_cv_model.hpp"
 #include "otb_sequence.hpp"
 
@@ -39,17 +40,8 @@ double now_ms() {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string default_input() {
-  const char* env = std::getenv("TETHER_SHARED_DATA");
-  const fs::path data = env ? fs::path(env) : fs::path(TETHER_SOURCE_DIR) / ".." / "shared" / "data";
-  return (data / "video" / "vtest.avi").lexically_normal().string();
+  return tether::cli::shared_data_path(TETHER_SOURCE_DIR, "video/vtest.avi");
 }
 
 // Frames decoded and scaled up front, so that decoding is not timed.
@@ -243,13 +235,7 @@ void run_bench(const BenchColourArgs& a) {
 }  // namespace
 
 TETHER_CLI_COMMAND([](CLI::App& app) {
-  CLI::App* bench = nullptr;
-  try {
-    bench = app.get_subcommand("bench");
-  } catch (const CLI::OptionNotFound&) {
-    bench = app.add_subcommand("bench", "benchmarks (medians, JSON summary last)");
-    bench->require_subcommand(1);
-  }
+  CLI::App* bench = tether::cli::bench_group(app);
   auto a = std::make_shared<BenchColourArgs>();
   auto* c = bench->add_subcommand("colour", "colour person detector vs KCF, per frame, one core");
   c->add_option("--size", a->size, "frame size WxH the input is scaled to")->capture_default_str();

@@ -18,6 +18,7 @@
 
 #include "disparity_truth.hpp"
 #include "tether/cli.hpp"
+#include "tether/cli_bench.hpp"
 
 namespace tether::cli {
 namespace {
@@ -42,13 +43,6 @@ double cpu_ms() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 [[noreturn]] void bad_input(const std::string& what) {
@@ -248,13 +242,7 @@ void run_bench(const BenchStereoArgs& a) {
 }  // namespace
 
 TETHER_CLI_COMMAND([](CLI::App& app) {
-  CLI::App* bench = nullptr;
-  try {
-    bench = app.get_subcommand("bench");
-  } catch (const CLI::OptionNotFound&) {
-    bench = app.add_subcommand("bench", "benchmarks (medians, JSON summary last)");
-    bench->require_subcommand(1);
-  }
+  CLI::App* bench = tether::cli::bench_group(app);
   auto a = std::make_shared<BenchStereoArgs>();
   auto* c = bench->add_subcommand("stereo",
                                   "stereo_depth vs default StereoSGBM: bad pixels "
