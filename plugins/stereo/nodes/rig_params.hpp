@@ -27,4 +27,12 @@ inline void declare_rig_params(Spec& s, RigParams* rig) {
   if (!calibration.empty()) StereoCalibration::load(calibration);
 }
 
+/// Every stereo source sends the pair and, for trackers that take an Image, its left image.
+inline void send_pair(Context& ctx, const Output<StereoPair>& pair_out,
+                      const Output<Image>& left_out, StereoPair pair) {
+  Image left = pair.left;
+  ctx.send(pair_out, std::move(pair));
+  ctx.send(left_out, std::move(left));
+}
+
 }  // namespace tether::stereo

@@ -64,9 +64,7 @@ class StereoCamera : public Node {
     StereoPair pair = builder_->make(l.clone(), r.clone(), device_);  // the driver reuses frame
     ctx.set_stamp(now_ns());
     ++sent_;
-    Image left = pair.left;
-    ctx.send(out_, std::move(pair));
-    ctx.send(left_out_, std::move(left));
+    send_pair(ctx, out_, left_out_, std::move(pair));
   }
 
   void stop() override { cap_.release(); }

@@ -122,9 +122,7 @@ class StereoImageSource : public Node {
     ctx.set_stamp(sent_ * period_ns_);
     ++index_;
     ++sent_;
-    Image left = pair.left;
-    ctx.send(out_, std::move(pair));
-    ctx.send(left_out_, std::move(left));
+    send_pair(ctx, out_, left_out_, std::move(pair));
   }
 
  private:

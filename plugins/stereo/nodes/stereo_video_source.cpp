@@ -55,9 +55,7 @@ class StereoVideoSource : public Node {
     StereoPair pair = builder_->make(l, r, path_);
     ctx.set_stamp(sent_ * period_ns_);
     ++sent_;
-    Image left = pair.left;
-    ctx.send(out_, std::move(pair));
-    ctx.send(left_out_, std::move(left));
+    send_pair(ctx, out_, left_out_, std::move(pair));
   }
 
   void stop() override { cap_.release(); }
