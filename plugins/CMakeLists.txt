@@ -18,3 +18,6 @@ add_subdirectory(sources)   # nodes: synthetic_person
 add_subdirectory(stereo)    # lib: tether_stereo; nodes: stereo_depth, stereo_camera, stereo_*_source;
                             # cli: bench stereo
 add_subdirectory(video)     # lib: tether_otb; nodes: video_source, otb_source
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/live/CMakeLists.txt)
+  add_subdirectory(live)    # nodes: none; lib: tether_live (Foxglove WebSocket server); cli: run --live
+endif()

@@ -35,7 +35,10 @@ NodeRunner::NodeRunner(GraphNode& node, Spec& sp, RunShared& s)
       ctx_(node.desc.name, this, sp.inputs().size(), sp.outputs().size(), s.deterministic),
       current_(node.params),
       latest_(sp.inputs().size()) {
-  is_source = sp.is_source();
+  // A node whose inputs are all latest() (feedback from downstream, such as a simulator's or a
+  // driver's commands) fires on its own like a source; each firing sees the newest values.
+  is_source = std::all_of(sp.inputs().begin(), sp.inputs().end(),
+                          [](const auto& in) { return in.mode == InputMode::Latest; });
   measure_latency = sp.outputs().empty() && !s.deterministic;
 }
 
@@ -151,6 +154,12 @@ void NodeRunner::fire_source() {
     return;
   }
   ctx_.set_stamp(now_ns());
+  Packet x;
+  for (size_t p = 0; p < inputs.size(); ++p) {
+    if (!inputs[p]) continue;
+    while (inputs[p]->pop(x)) latest_[p] = std::move(x);
+    ctx_.in_[p] = latest_[p];
+  }
   run_process();
   if (ctx_.finished()) finish();
 }
