@@ -1,0 +1,152 @@
+#include "tether/hw/serial_port.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace tether::hw {
+namespace {
+
+std::string errno_text(int err) { return std::strerror(err); }
+
+speed_t to_speed(int baud, const std::string& path) {
+  switch (baud) {
+    case 50: return B50;
+    case 75: return B75;
+    case 110: return B110;
+    case 134: return B134;
+    case 150: return B150;
+    case 200: return B200;
+    case 300: return B300;
+    case 600: return B600;
+    case 1200: return B1200;
+    case 1800: return B1800;
+    case 2400: return B2400;
+    case 4800: return B4800;
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    case 500000: return B500000;
+    case 576000: return B576000;
+    case 921600: return B921600;
+    case 1000000: return B1000000;
+    case 1152000: return B1152000;
+    case 1500000: return B1500000;
+    case 2000000: return B2000000;
+    case 2500000: return B2500000;
+    case 3000000: return B3000000;
+    case 3500000: return B3500000;
+    case 4000000: return B4000000;
+    default:
+      throw SerialError("serial port " + path + ": unsupported baud rate " + std::to_string(baud) +
+                        " (use a standard rate: 1200, 2400, 4800, 9600, 19200, 38400, 57600, "
+                        "115200, ...)");
+  }
+}
+
+// A hangup or I/O error means the device is gone; anything else is a plain failure.
+[[noreturn]] void throw_io(const std::string& path, const char* what, int err) {
+  std::string msg = "serial port " + path + ": " + what + " failed: " + errno_text(err);
+  if (err == EIO || err == ENXIO || err == ENODEV) throw SerialDisconnected(msg + " (device gone)");
+  throw SerialError(msg);
+}
+
+}  // namespace
+
+std::unique_ptr<SerialPort> SerialPort::open(const std::string& path, int baud) {
+  const speed_t speed = to_speed(baud, path);  // before opening: a bad rate touches nothing
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    throw SerialError("serial port " + path + ": cannot open: " + errno_text(err) +
+                      (err == EACCES ? " (add yourself to the dialout group)" : ""));
+  }
+  termios tio{};
+  if (::tcgetattr(fd, &tio) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw SerialError("serial port " + path + ": not a terminal (tcgetattr: " + errno_text(err) +
+                      ")");
+  }
+  ::cfmakeraw(&tio);  // no echo, no line editing, no CR/LF mapping, 8 data bits
+  tio.c_cflag &= ~(PARENB | CSTOPB | CSIZE | CRTSCTS);
+  tio.c_cflag |= CS8 | CLOCAL | CREAD;
+  tio.c_iflag &= ~(IXON | IXOFF | IXANY);
+  tio.c_cc[VMIN] = 0;
+  tio.c_cc[VTIME] = 0;
+  if (::cfsetispeed(&tio, speed) != 0 || ::cfsetospeed(&tio, speed) != 0 ||
+      ::tcsetattr(fd, TCSANOW, &tio) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw SerialError("serial port " + path + ": cannot set " + std::to_string(baud) +
+                      " baud 8N1: " + errno_text(err));
+  }
+  ::tcflush(fd, TCIOFLUSH);
+  return std::unique_ptr<SerialPort>(new SerialPort(fd, path, baud));
+}
+
+SerialPort::SerialPort(int fd, std::string path, int baud)
+    : fd_(fd), path_(std::move(path)), baud_(baud) {}
+
+SerialPort::~SerialPort() { ::close(fd_); }
+
+void SerialPort::write(const uint8_t* data, size_t n) {
+  constexpr int kWriteTimeoutMs = 1000;
+  size_t done = 0;
+  while (done < n) {
+    pollfd p{fd_, POLLOUT, 0};
+    const int r = ::poll(&p, 1, kWriteTimeoutMs);
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      throw_io(path_, "poll", errno);
+    }
+    if (r == 0)
+      throw SerialError("serial port " + path_ + ": write timed out after " +
+                        std::to_string(kWriteTimeoutMs) + " ms with " +
+                        std::to_string(n - done) + " of " + std::to_string(n) +
+                        " bytes unsent (flow control stuck?)");
+    if (p.revents & (POLLHUP | POLLERR | POLLNVAL))
+      throw SerialDisconnected("serial port " + path_ + ": hangup while writing (device gone)");
+    const ssize_t w = ::write(fd_, data + done, n - done);
+    if (w < 0) {
+      if (errno == EINTR || errno == EAGAIN) continue;
+      throw_io(path_, "write", errno);
+    }
+    done += static_cast<size_t>(w);
+  }
+}
+
+size_t SerialPort::read(uint8_t* buf, size_t n, int timeout_ms) {
+  if (n == 0) return 0;
+  for (;;) {
+    pollfd p{fd_, POLLIN, 0};
+    const int r = ::poll(&p, 1, timeout_ms < 0 ? 0 : timeout_ms);
+    if (r < 0) {
+      if (errno == EINTR) continue;  // a signal: poll again (the timeout restarts, rarely matters)
+      throw_io(path_, "poll", errno);
+    }
+    if (r == 0) return 0;
+    // Data that arrived before a hangup is still delivered; the hangup shows on the next read.
+    if (!(p.revents & POLLIN) && (p.revents & (POLLHUP | POLLERR | POLLNVAL)))
+      throw SerialDisconnected("serial port " + path_ + ": hangup (device gone)");
+    const ssize_t got = ::read(fd_, buf, n);
+    if (got < 0) {
+      if (errno == EINTR || errno == EAGAIN) continue;
+      throw_io(path_, "read", errno);
+    }
+    if (got == 0) throw SerialDisconnected("serial port " + path_ + ": end of file (device gone)");
+    return static_cast<size_t>(got);
+  }
+}
+
+void SerialPort::drain_input() { ::tcflush(fd_, TCIFLUSH); }
+
+}  // namespace tether::hw

@@ -1,0 +1,1 @@
+tether_add_test(serial_port_test SOURCES serial_port_test.cpp LIBRARIES tether_serial_testing)
