@@ -189,7 +189,6 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
   // Required inputs, and nodes that could never run.
   for (size_t n = 0; n < g->nodes.size(); ++n) {
     const auto& gn = g->nodes[n];
-    bool any_trigger = false;
     for (size_t p = 0; p < gn.spec.inputs().size(); ++p) {
       const auto& port = gn.spec.inputs()[p];
       bool connected = input_taken.count({static_cast<int>(n), static_cast<int>(p)}) != 0 ||
@@ -198,11 +197,8 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
         diags.error(gn.desc.where, "node '" + gn.desc.name + "': required input '" + port.name +
                                        "' (" + port.type + ") is not connected; add an edge " +
                                        "'SOMENODE.OUTPUT -> " + gn.desc.name + "." + port.name + "'");
-      if (port.mode == InputMode::Trigger) any_trigger = true;
     }
-    if (!gn.spec.inputs().empty() && !any_trigger)
-      diags.error(gn.desc.where, "plugin '" + gn.desc.plugin +
-                                     "' has only latest() inputs, so it would never run");
+    // A node with only latest() inputs is a source (node_runner.cpp): it runs on its own.
   }
 
   // Cycles: Kahn's algorithm over the non-delayed edges.

@@ -179,6 +179,34 @@ edges:
   }
 }
 
+TEST_P(BothSchedulers, ASourceWithOnlyLatestInputsFiresOnItsOwnAndSeesTheFeedback) {
+  auto g = make(R"(
+nodes:
+  plant: {plugin: t_plant, params: {count: 50, rate_hz: 1000}}
+  ctrl: {plugin: t_scale}
+  rec: {plugin: t_recorder}
+edges:
+  - plant.value -> ctrl.in
+  - ctrl.out -> rec.value
+  - {from: ctrl.out, to: plant.u, delayed: true}
+)");
+  RunResult r = run(*g, GetParam());
+  ASSERT_TRUE(r.ok) << r.error;
+  auto* plant = dynamic_cast<tt::Plant*>(g->node("plant"));
+  ASSERT_NE(plant, nullptr);
+  const auto& u = plant->commands;
+  ASSERT_EQ(u.size(), 50u);
+  EXPECT_EQ(values(*g).size(), 50u);
+  EXPECT_EQ(u[0], -1);
+  if (GetParam()) {
+    // Deterministic: each firing sees the command computed from the previous one (x2).
+    for (size_t k = 1; k < u.size(); ++k) EXPECT_EQ(u[k], 2 * static_cast<int64_t>(k - 1)) << k;
+  } else {
+    for (size_t k = 1; k < u.size(); ++k) EXPECT_GE(u[k], u[k - 1]);
+    EXPECT_GE(u.back(), 0);
+  }
+}
+
 TEST_P(BothSchedulers, ANodeThatThrowsStopsTheRunAndEveryNodeIsStopped) {
   auto g = make(R"(
 nodes:

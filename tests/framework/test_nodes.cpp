@@ -41,6 +41,32 @@ void Counter::process(tether::Context& ctx) {
   ++k_;
 }
 
+// t_plant
+void Plant::declare(tether::Spec& s) {
+  s.doc("test: a source with a fed-back command");
+  u_ = s.input<Value>("u", "command fed back on a delayed edge").latest().optional();
+  out_ = s.output<Value>("value", "the count");
+  s.param("count", 10, "how many").min(0);
+  s.param("rate_hz", 0.0, "pace to this rate in real-time runs (0: as fast as possible)").min(0);
+}
+void Plant::start(const tether::Params& p) {
+  count_ = p.get<int64_t>("count");
+  rate_ = p.get<double>("rate_hz");
+  t0_ = tether::now_ns();
+}
+void Plant::process(tether::Context& ctx) {
+  if (k_ >= count_ || ctx.stopping()) {
+    ctx.finish();
+    return;
+  }
+  if (rate_ > 0) ctx.sleep_until(t0_ + static_cast<int64_t>(k_ * 1e9 / rate_));
+  auto u = ctx.get(u_);
+  commands.push_back(u ? u->v : -1);
+  ctx.set_stamp((k_ + 1) * 1000000);
+  ctx.send(out_, Value{k_});
+  ++k_;
+}
+
 // t_recorder
 void Recorder::declare(tether::Spec& s) {
   s.doc("test: records values");
@@ -156,6 +182,7 @@ class BadStart : public tether::Node {
 
 TETHER_PLUGIN(tt::Counter, "t_counter")
 TETHER_PLUGIN(tt::Recorder, "t_recorder")
+TETHER_PLUGIN(tt::Plant, "t_plant")
 TETHER_PLUGIN(tt::Scale, "t_scale")
 TETHER_PLUGIN(tt::Join<tether::SyncPolicy::Exact>, "t_join_exact")
 TETHER_PLUGIN(tt::Join<tether::SyncPolicy::Approximate>, "t_join_approx")

@@ -44,6 +44,22 @@ class Counter : public CountsStops {
   double rate_ = 0;
 };
 
+/// t_plant: a source whose only input is latest() (a simulator's command): fires on its own,
+/// sends 0..count-1 and keeps the newest command it saw at each firing (-1 when none).
+class Plant : public CountsStops {
+ public:
+  void declare(tether::Spec& s) override;
+  void start(const tether::Params& p) override;
+  void process(tether::Context& ctx) override;
+  std::vector<int64_t> commands;  ///< per firing
+
+ private:
+  tether::Input<Value> u_;
+  tether::Output<Value> out_;
+  int64_t count_ = 0, k_ = 0, t0_ = 0;
+  double rate_ = 0;
+};
+
 /// t_recorder: keeps every value with its stamp, sequence number and latest hint.
 class Recorder : public CountsStops {
  public:
