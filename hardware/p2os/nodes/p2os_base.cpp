@@ -1,0 +1,224 @@
+// p2os_base: a Pioneer 2/3 base over P2OS/ARCOS. It fires on its own (its one input is
+// latest()), at the robot's SIP rate of 10 Hz: each firing reads the SIPs that came in (odom,
+// status), then sends the newest command within the speed and acceleration limits, and a PULSE
+// at least every 0.5 s. Safety: a command older than command_timeout_s, a graph that stops or
+// fails, and a device silent for reply_timeout_s all send zero velocity at once; stop() sends
+// CLOSE. The device paces the node in every run (a graph with hardware cannot be replayed).
+#include <tether/hw/serial_port.hpp>
+#include <tether/p2os/base_status.hpp>
+#include <tether/p2os/client.hpp>
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+namespace tether::p2os {
+
+namespace {
+constexpr int64_t kPeriodNs = 100'000'000;  // the robot's SIP cycle
+constexpr int64_t kPulseNs = 500'000'000;   // well inside the robot's ~2 s watchdog
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+double step_toward(double from, double to, double max_step) {
+  return from + std::clamp(to - from, -max_step, max_step);
+}
+}  // namespace
+
+class P2osBase : public Node {
+ public:
+  void declare(Spec& s) override {
+    s.doc("Pioneer 2/3 base over P2OS/ARCOS: velocity commands in, odometry out.");
+    command_ = s.input<VelocityCommand>(
+                    "command",
+                    "linear (m/s, > 0 forward) and angular (rad/s, > 0 left) velocity; the newest "
+                    "is used, one older than command_timeout_s stops the base")
+                   .latest();
+    odom_ = s.output<OdometryPose>(
+        "odom", "odometry of each SIP: x, y (m), theta (rad), linear (m/s), angular (rad/s)");
+    status_ = s.output<BaseStatus>(
+        "status", "battery (V), motors enabled, moving, stall flags, line errors, per SIP");
+    s.own_thread();
+    s.param("device", &device_, std::string(), "serial device of the robot, e.g. /dev/ttyUSB0")
+        .required();
+    s.param("baud", &baud_, 9600, "line rate, bit/s (the robot's own setting)").range(50, 4000000);
+    s.param("model", &model_, std::string("auto"),
+            "conversion factors: auto (the subclass the robot names) or one of " + known_models());
+    s.param("max_linear", &max_linear_, 0.5, "largest |linear| sent, m/s").range(0, 2.0).dynamic();
+    s.param("max_angular", &max_angular_, 1.0, "largest |angular| sent, rad/s")
+        .range(0, 5.0)
+        .dynamic();
+    s.param("max_linear_accel", &max_linear_accel_, 0.5, "largest change of linear, m/s^2")
+        .range(0.01, 5.0)
+        .dynamic();
+    s.param("max_angular_accel", &max_angular_accel_, 2.0, "largest change of angular, rad/s^2")
+        .range(0.01, 20.0)
+        .dynamic();
+    s.param("command_timeout_s", &command_timeout_s_, 0.5,
+            "no new command for this long: the base is stopped")
+        .range(0.05, 0.5)
+        .dynamic();
+    s.param("reply_timeout_s", &reply_timeout_s_, 0.5,
+            "no packet from the robot for this long: stop, and fail the node (also the wait for "
+            "each handshake reply)")
+        .range(0.15, 0.5);
+    s.param("enable_motors", &enable_motors_, true,
+            "send ENABLE 1 after OPEN (false: the motors stay as the robot's switch left them)");
+  }
+
+  void start(const Params&) override {
+    port_ = hw::SerialPort::open(device_, baud_);
+    client_ = std::make_unique<Client>(*port_);
+    try {
+      id_ = client_->handshake(reply_timeout_s_);
+      const std::string want = model_ == "auto" ? id_.subclass : model_;
+      const RobotModel* m = find_model(want);
+      if (!m)
+        throw std::invalid_argument(
+            model_ == "auto"
+                ? "robot '" + id_.name + "' on " + device_ + " is a " + id_.robot_class + "/" +
+                      id_.subclass + ", whose conversion factors are not known (" +
+                      known_models() + "): set parameter 'model' to the closest"
+                : "parameter 'model': unknown model '" + model_ + "', known: " + known_models());
+      odometry_.emplace(*m);
+      client_->open();
+      if (enable_motors_) client_->enable_motors(true);
+      client_->set_velocity(0, 0);
+    } catch (...) {
+      send_stop(true);
+      throw;
+    }
+    last_pulse_ns_ = now_ns();
+  }
+
+  void process(Context& ctx) override {
+    const int64_t t0 = now_ns();
+    next_tick_ns_ = std::max(next_tick_ns_ + kPeriodNs, t0);
+    std::vector<ReceivedSip> sips;
+    try {
+      // Wait on the line until the next tick, taking the SIPs as they come.
+      for (;;) {
+        const int64_t left_ms = (next_tick_ns_ - now_ns()) / 1'000'000;
+        auto got = client_->poll(static_cast<int>(std::clamp<int64_t>(left_ms, 0, 20)));
+        sips.insert(sips.end(), got.begin(), got.end());
+        if (left_ms <= 0 || ctx.stopping()) break;
+      }
+    } catch (const hw::SerialDisconnected& e) {
+      const std::string last = client_->last_reply();
+      send_stop(false);
+      throw std::runtime_error("device '" + device_ + "' disconnected (" + e.what() +
+                               "); last reply " + last);
+    }
+    for (const ReceivedSip& r : sips) publish(ctx, r);
+
+    const int64_t now = now_ns();
+    const double silent_s = (now - client_->last_reply_ns()) / 1e9;
+    if (silent_s > reply_timeout_s_) {
+      const std::string last = client_->last_reply();
+      send_stop(false);
+      char b[96];
+      std::snprintf(b, sizeof b, "stopped answering: no packet for %.2f s (reply_timeout_s %.2f)",
+                    silent_s, reply_timeout_s_);
+      throw std::runtime_error("device '" + device_ + "' " + b +
+                               "; zero velocity sent; last reply " + last);
+    }
+    drive(ctx, now);
+    if (now - last_pulse_ns_ >= kPulseNs) {
+      client_->pulse();
+      last_pulse_ns_ = now;
+    }
+  }
+
+  void stop() override { send_stop(true); }
+
+  const RobotId& robot() const { return id_; }
+
+ private:
+  void publish(Context& ctx, const ReceivedSip& r) {
+    odometry_->update(r.sip);
+    ctx.set_stamp(r.t_ns);
+    OdometryPose o;
+    o.x = odometry_->x_m();
+    o.y = odometry_->y_m();
+    o.theta = odometry_->theta_rad();
+    o.linear = odometry_->linear_mps();
+    o.angular = odometry_->angular_radps();
+    ctx.send(odom_, o);
+    BaseStatus st;
+    st.battery_v = r.sip.battery_dv / 10.0;
+    st.motors_enabled = r.sip.motors_enabled();
+    st.moving = r.sip.moving();
+    st.left_stall = r.sip.left_stall;
+    st.right_stall = r.sip.right_stall;
+    st.checksum_errors = client_->reader().checksum_errors();
+    st.framing_errors = client_->reader().framing_errors();
+    ctx.send(status_, st);
+  }
+
+  // The command to send now: the newest one, zero when it is stale or absent (at once, not
+  // ramped), within the speed limits and ramped by the acceleration limits otherwise.
+  void drive(Context& ctx, int64_t now) {
+    const Packet& p = ctx.packet(command_);
+    if (!p.empty() && (p.seq != cmd_seq_ || p.stamp_ns != cmd_stamp_ || cmd_seen_ns_ == 0)) {
+      cmd_seq_ = p.seq;
+      cmd_stamp_ = p.stamp_ns;
+      cmd_seen_ns_ = now;
+    }
+    auto cmd = ctx.get(command_);
+    const bool fresh = cmd && cmd_seen_ns_ != 0 && (now - cmd_seen_ns_) / 1e9 <= command_timeout_s_ &&
+                       std::isfinite(cmd->linear) && std::isfinite(cmd->angular);
+    const double dt = last_drive_ns_ ? std::min((now - last_drive_ns_) / 1e9, 0.2) : 0.1;
+    last_drive_ns_ = now;
+    if (!fresh) {
+      v_ = w_ = 0;
+    } else {
+      const double v = std::clamp(cmd->linear, -max_linear_, max_linear_);
+      const double w = std::clamp(cmd->angular, -max_angular_, max_angular_);
+      v_ = step_toward(v_, v, max_linear_accel_ * dt);
+      w_ = step_toward(w_, w, max_angular_accel_ * dt);
+    }
+    client_->set_velocity(static_cast<int>(std::lround(v_ * 1000)),
+                          static_cast<int>(std::lround(w_ * kRadToDeg)));
+  }
+
+  // Zero velocity (and CLOSE) if the line still takes bytes; never throws.
+  void send_stop(bool close) {
+    v_ = w_ = 0;
+    if (!client_) return;
+    try {
+      client_->set_velocity(0, 0);
+      if (close) client_->close();
+    } catch (const std::exception&) {
+      // The line is gone: nothing more can reach the robot (its own watchdog stops it).
+    }
+    if (close) {
+      client_.reset();
+      port_.reset();
+    }
+  }
+
+  Input<VelocityCommand> command_;
+  Output<OdometryPose> odom_;
+  Output<BaseStatus> status_;
+  std::string device_, model_;
+  int baud_ = 9600;
+  double max_linear_ = 0.5, max_angular_ = 1.0, max_linear_accel_ = 0.5, max_angular_accel_ = 2.0;
+  double command_timeout_s_ = 0.5, reply_timeout_s_ = 0.5;
+  bool enable_motors_ = true;
+
+  std::unique_ptr<hw::SerialPort> port_;
+  std::unique_ptr<Client> client_;
+  RobotId id_;
+  std::optional<Odometry> odometry_;
+  int64_t next_tick_ns_ = 0, last_pulse_ns_ = 0, last_drive_ns_ = 0;
+  uint64_t cmd_seq_ = 0;
+  int64_t cmd_stamp_ = 0, cmd_seen_ns_ = 0;
+  double v_ = 0, w_ = 0;
+};
+
+}  // namespace tether::p2os
+
+TETHER_PLUGIN(tether::p2os::P2osBase, "p2os_base")
