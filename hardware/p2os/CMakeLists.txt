@@ -7,3 +7,9 @@ target_link_libraries(tether_p2os_protocol PUBLIC tether_serial)
 
 tether_add_plugin(tether_p2os SOURCES nodes/p2os_base.cpp
   LIBRARIES tether::msgs tether_p2os_protocol)
+
+# `tether hw probe p2os`, in the shared tether_hw_cli object library (hardware/cli).
+if(TARGET tether_hw_cli)
+  target_sources(tether_hw_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_probe_p2os.cpp)
+  target_link_libraries(tether_hw_cli PRIVATE tether_p2os_protocol)
+endif()

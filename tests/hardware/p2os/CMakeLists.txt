@@ -1,0 +1,4 @@
+# The P2OS codec against bytes worked out by hand from the Pioneer manual (no I/O), the client
+# and the p2os_base node against a simulated Pioneer on a pseudo-terminal, and `tether hw probe
+# p2os` through the built binary.
+tether_add_test(p2os_codec_test SOURCES p2os_codec_test.cpp LIBRARIES tether_p2os_protocol)
