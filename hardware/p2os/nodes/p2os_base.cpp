@@ -21,6 +21,7 @@ namespace tether::p2os {
 namespace {
 constexpr int64_t kPeriodNs = 100'000'000;  // the robot's SIP cycle
 constexpr int64_t kPulseNs = 500'000'000;   // well inside the robot's ~2 s watchdog
+constexpr int64_t kJitterNs = 2'000'000;    // lateness of a firing that still counts as on time
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 double step_toward(double from, double to, double max_step) {
@@ -58,13 +59,13 @@ class P2osBase : public Node {
         .range(0.01, 20.0)
         .dynamic();
     s.param("command_timeout_s", &command_timeout_s_, 0.5,
-            "no new command for this long: the base is stopped")
-        .range(0.05, 0.5)
+            "a command not renewed for this long is replaced by zero velocity")
+        .range(0.2, 0.5)
         .dynamic();
     s.param("reply_timeout_s", &reply_timeout_s_, 0.5,
-            "no packet from the robot for this long: stop, and fail the node (also the wait for "
-            "each handshake reply)")
-        .range(0.15, 0.5);
+            "no packet from the robot for this long: zero velocity, and the node fails (also the "
+            "wait for each handshake reply)")
+        .range(0.3, 0.5);
     s.param("enable_motors", &enable_motors_, true,
             "send ENABLE 1 after OPEN (false: the motors stay as the robot's switch left them)");
   }
@@ -91,7 +92,7 @@ class P2osBase : public Node {
       send_stop(true);
       throw;
     }
-    last_pulse_ns_ = now_ns();
+    last_pulse_ns_ = last_drive_ns_ = now_ns();  // zero was just sent: ramps start from it
   }
 
   void process(Context& ctx) override {
@@ -116,7 +117,8 @@ class P2osBase : public Node {
 
     const int64_t now = now_ns();
     const double silent_s = (now - client_->last_reply_ns()) / 1e9;
-    if (silent_s > reply_timeout_s_) {
+    // As for commands: the zero goes out within reply_timeout_s of the last packet.
+    if (silent_s + kPeriodNs / 1e9 > reply_timeout_s_ + kJitterNs / 1e9) {
       const std::string last = client_->last_reply();
       send_stop(false);
       char b[96];
@@ -168,7 +170,10 @@ class P2osBase : public Node {
       cmd_seen_ns_ = now;
     }
     auto cmd = ctx.get(command_);
-    const bool fresh = cmd && cmd_seen_ns_ != 0 && (now - cmd_seen_ns_) / 1e9 <= command_timeout_s_ &&
+    // Used only by the firings whose next one is still within command_timeout_s of the firing
+    // that first saw it: zero goes out no later than command_timeout_s after that.
+    const int64_t expires = cmd_seen_ns_ + static_cast<int64_t>(command_timeout_s_ * 1e9);
+    const bool fresh = cmd && cmd_seen_ns_ != 0 && now + kPeriodNs <= expires + kJitterNs &&
                        std::isfinite(cmd->linear) && std::isfinite(cmd->angular);
     const double dt = last_drive_ns_ ? std::min((now - last_drive_ns_) / 1e9, 0.2) : 0.1;
     last_drive_ns_ = now;

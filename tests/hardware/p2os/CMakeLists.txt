@@ -7,3 +7,6 @@ target_link_libraries(tether_p2os_device PUBLIC tether_serial_testing)
 target_include_directories(tether_p2os_device PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 tether_add_test(p2os_client_test SOURCES p2os_client_test.cpp
   LIBRARIES tether_p2os_protocol tether_p2os_device)
+tether_add_test(p2os_node_test SOURCES p2os_node_test.cpp LIBRARIES tether_p2os_device
+  tether_p2os_protocol)
+add_dependencies(p2os_node_test tether_p2os)
