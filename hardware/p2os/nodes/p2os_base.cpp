@@ -21,7 +21,7 @@ namespace tether::p2os {
 namespace {
 constexpr int64_t kPeriodNs = 100'000'000;  // the robot's SIP cycle
 constexpr int64_t kPulseNs = 500'000'000;   // well inside the robot's ~2 s watchdog
-constexpr int64_t kJitterNs = 2'000'000;    // lateness of a firing that still counts as on time
+constexpr int64_t kJitterNs = 10'000'000;   // lateness of a firing that still counts as on time
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 double step_toward(double from, double to, double max_step) {

@@ -91,9 +91,12 @@ TEST(P2osBase, NoNewCommandStopsTheBaseWithinTheTimeout) {
   h.feed("command", VelocityCommand{0.3, 0.2}, 1);  // once, never renewed
   ASSERT_TRUE(h.run(12)) << h.error();
   const auto vel = of(dev.commands(), kVel);
-  const auto first = std::find_if(vel.begin(), vel.end(), [](auto& r) { return r.arg > 0; });
-  ASSERT_NE(first, vel.end());
-  const auto zero = std::find_if(first, vel.end(), [](auto& r) { return r.arg == 0; });
+  // vel[0]: the zero sent at start; vel[1]: the first firing, which saw the command (and may
+  // still round its first ramp step to 0 mm/s).
+  ASSERT_GE(vel.size(), 3u);
+  const auto first = vel.begin() + 1;
+  EXPECT_GT(vel[2].arg, 0);
+  const auto zero = std::find_if(first + 1, vel.end(), [](auto& r) { return r.arg == 0; });
   ASSERT_NE(zero, vel.end()) << "the stale command was never replaced by zero";
   const double after_s = (zero->t_ns - first->t_ns) / 1e9;
   // Default command_timeout_s, and a margin for a late firing on a loaded machine.
