@@ -1,0 +1,123 @@
+// World files: the shipped worlds load, scripts walk as written, and every mistake is named
+// with its file, line and key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "person_motion.hpp"
+#include "world.hpp"
+
+using namespace tether::sim;
+
+namespace {
+
+const char* kMinimal = R"(walls:
+  - [[0, -1], [10, -1]]
+target:
+  start: {x: 1, y: 0}
+  path:
+    - {x: 5, y: 0, speed: 1.0}
+    - {stop: 2, turn_deg: 90}
+    - {x: 5, y: 3, speed: 0.5}
+)";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_world(yaml, "w.yaml");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(SimWorldFile, ScriptWalksStopsAndTurns) {
+  const World w = parse_world(kMinimal, "w.yaml");
+  EXPECT_EQ(w.name, "w");
+  PersonMotion m(w.target);
+  EXPECT_DOUBLE_EQ(m.end_time(), 4 + 2 + 6);
+  PersonPose p = m.at(2);
+  EXPECT_DOUBLE_EQ(p.x, 3);
+  EXPECT_DOUBLE_EQ(p.speed, 1.0);
+  EXPECT_DOUBLE_EQ(p.heading, 0);
+  p = m.at(5);  // standing, half turned
+  EXPECT_DOUBLE_EQ(p.x, 5);
+  EXPECT_DOUBLE_EQ(p.speed, 0);
+  EXPECT_NEAR(p.heading, M_PI / 4, 1e-12);
+  p = m.at(9);
+  EXPECT_NEAR(p.y, 1.5, 1e-12);
+  EXPECT_NEAR(p.heading, M_PI / 2, 1e-12);
+  EXPECT_NEAR(p.walked, 5.5, 1e-12);
+  EXPECT_FALSE(p.done);
+  p = m.at(20);
+  EXPECT_TRUE(p.done);
+  EXPECT_NEAR(p.y, 3, 1e-12);
+}
+
+TEST(SimWorldFile, ShippedWorldsLoad) {
+  const std::filesystem::path dir = std::filesystem::path(TETHER_SOURCE_DIR) / "graphs/sim/worlds";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const World w = load_world(e.path().string());
+    PersonMotion m(w.target);
+    EXPECT_GT(m.end_time(), 10);
+    // The robot starts about 1.5 m behind the target, facing them.
+    const double dx = w.target.start_x - w.robot_x, dy = w.target.start_y - w.robot_y;
+    EXPECT_NEAR(std::hypot(dx, dy), 1.5, 0.3);
+    EXPECT_NEAR(std::remainder(std::atan2(dy, dx) - w.robot_theta, 2 * M_PI), 0, 0.1);
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+}
+
+TEST(SimWorldFile, CorridorIsASixtyMetreWalkWithStops) {
+  const World w = load_world(std::string(TETHER_SOURCE_DIR) + "/graphs/sim/worlds/corridor.yaml");
+  PersonMotion m(w.target);
+  EXPECT_GE(m.at(1e6).walked, 60);
+  int stops = 0;
+  for (const PathStep& s : w.target.path) {
+    stops += s.stop;
+    if (!s.stop) EXPECT_LE(s.speed, 1.2);
+    if (!s.stop) EXPECT_GE(s.speed, 1.0);
+  }
+  EXPECT_GE(stops, 1);
+}
+
+TEST(SimWorldFile, ErrorsNameFileLineAndKey) {
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\n"),
+            "w.yaml:1:1: key 'target': missing: the person to follow");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\ntarget: {start: {x: 1, y: 0}}\nwals: []\n"),
+            "w.yaml:3:1: key 'wals': unknown key (known: ceiling, lighting, name, occluders, "
+            "people, robot, target, textures, walls)");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, zero]]]\ntarget: {start: {x: 1, y: 0}}\n"),
+            "w.yaml:1:22: key 'walls[0][1]': 'zero' is not a number");
+  EXPECT_EQ(error_of("walls: [[[0, 0]]]\ntarget: {start: {x: 1, y: 0}}\n"),
+            "w.yaml:1:9: key 'walls[0]': a wall is a list of at least 2 points [[x, y], [x, y], ...]");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\ntarget:\n  start: {x: 1, y: 0}\n  path:\n"
+                     "    - {x: 5, y: 0, speed: 2.0}\n"),
+            "w.yaml:5:27: key 'target.path[0].speed': 2 is out of range [0.05, 1.2]");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\ntarget:\n  start: {x: 1, y: 0}\n  path:\n"
+                     "    - {stop: 2, x: 3}\n"),
+            "w.yaml:5:7: key 'target.path[0]': a step either walks (x, y, speed) or stops "
+            "(stop, turn_deg), not both");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\ntarget: {start: {x: 1, y: 0}}\n"
+                     "lighting:\n  - {t: 5}\n  - {t: 2}\n"),
+            "w.yaml:5:9: key 'lighting[1].t': times must increase");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\ntarget: {start: {x: 1, y: 0}, shirt_rgb: [1, 2]}\n"),
+            "w.yaml:2:42: key 'target.shirt_rgb': expected [r, g, b], each 0-255");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]\n"), "w.yaml:2:1: end of sequence flow not found");
+  EXPECT_EQ(error_of("occluders: []\n"),
+            "w.yaml:1:1: key 'walls': a world needs a list of walls (polylines [[x, y], ...])");
+  try {
+    load_world("no/such/world.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read world file 'no/such/world.yaml'"),
+              std::string::npos);
+  }
+}
