@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -89,6 +90,9 @@ std::unique_ptr<SerialPort> SerialPort::open(const std::string& path, int baud) 
     throw SerialError("serial port " + path + ": cannot set " + std::to_string(baud) +
                       " baud 8N1: " + errno_text(err));
   }
+  // VISCA and other RS-232C devices want DTR high; a pty has no modem lines (ignored there).
+  int dtr = TIOCM_DTR;
+  ::ioctl(fd, TIOCMBIS, &dtr);
   ::tcflush(fd, TCIOFLUSH);
   return std::unique_ptr<SerialPort>(new SerialPort(fd, path, baud));
 }

@@ -35,11 +35,11 @@ class ViscaPtz : public Node {
     s.param("baud", &baud_, 9600, "line speed (the EVI-D31 speaks 9600 only)").range(1200, 115200);
     s.param("address", &address_, 1, "camera's place on the VISCA daisy chain").range(1, 7);
     s.param("max_pan_rate", &max_pan_rate_, 80.0 * M_PI / 180,
-            "fastest pan, rad/s (EVI-D31: 80 deg/s = speed 18h); also the speed of angle moves")
-        .range(0.06, 80.0 * M_PI / 180).dynamic();
+            "fastest pan, rad/s (EVI-D31: 80 deg/s = speed 18h, faster is capped); also the speed of angle moves")
+        .range(0.06, 1.5).dynamic();
     s.param("max_tilt_rate", &max_tilt_rate_, 50.0 * M_PI / 180,
-            "fastest tilt, rad/s (EVI-D31: 50 deg/s = speed 14h)")
-        .range(0.044, 50.0 * M_PI / 180).dynamic();
+            "fastest tilt, rad/s (EVI-D31: 50 deg/s = speed 14h, faster is capped)")
+        .range(0.044, 1.0).dynamic();
     s.param("reply_timeout_ms", &timeout_ms_, 500,
             "longest wait for an acknowledge or an inquiry answer before the node fails")
         .range(10, 10000);
