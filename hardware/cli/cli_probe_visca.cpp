@@ -1,14 +1,13 @@
 // `tether hw probe visca --device PATH [--goto PAN_DEG,TILT_DEG]`: numbers the VISCA chain,
 // optionally moves the head, asks where it is and prints one JSON line. Angles are those of
 // visca_ptz's `state` (REP 103: pan > 0 left, tilt > 0 up), in degrees.
-#include <tether/cli.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tether/cli.hpp>
 
 #include "tether/hw/probe_command.hpp"
 #include "tether/hw/visca_camera.hpp"
@@ -83,9 +82,11 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
                 "move first to PAN_DEG,TILT_DEG (pan > 0 left, tilt > 0 up) and wait for it");
   c->add_option("--baud", a->baud, "line speed")->capture_default_str();
   c->add_option("--address", a->address, "camera on the daisy chain")
-      ->capture_default_str()->check(CLI::Range(1, 7));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 7));
   c->add_option("--timeout-ms", a->timeout_ms, "longest wait for each reply")
-      ->capture_default_str()->check(CLI::Range(10, 60000));
+      ->capture_default_str()
+      ->check(CLI::Range(10, 60000));
   c->callback([a] {
     if (const int code = run_probe(*a)) tether::cli::fail(code);
   });

@@ -3,14 +3,13 @@
 // command (fed back from a controller on a delayed edge), asks the head where it is
 // (Pan-tiltPosInq) and sends that as `state`. Angles follow REP 103 like pan_tilt_pd: pan > 0
 // turns left (VISCA pan > 0 is right), tilt > 0 up.
-#include <tether/plugin.hpp>
-#include <tether/types.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
 #include <tuple>
 
 #include "tether/hw/visca_camera.hpp"
@@ -23,32 +22,40 @@ class ViscaPtz : public Node {
  public:
   void declare(Spec& s) override {
     s.doc("Sony EVI-D31 pan/tilt/zoom head over VISCA (serial): command in, measured angles out.");
-    command_ = s.input<PanTiltCommand>("command", "rates (rates true: rad/s, the head drives at "
-                                                  "the nearest VISCA speed, stops at zero) or "
-                                                  "absolute angles (rad)")
-                   .latest().optional();
-    state_ = s.output<PanTiltCommand>("state", "measured angles (rad) from the position inquiry; "
-                                               "pan_rate/tilt_rate: their change since the last "
-                                               "inquiry (rad/s)");
+    command_ = s.input<PanTiltCommand>("command",
+                                       "rates (rates true: rad/s, the head drives at "
+                                       "the nearest VISCA speed, stops at zero) or "
+                                       "absolute angles (rad)")
+                   .latest()
+                   .optional();
+    state_ = s.output<PanTiltCommand>("state",
+                                      "measured angles (rad) from the position inquiry; "
+                                      "pan_rate/tilt_rate: their change since the last "
+                                      "inquiry (rad/s)");
     s.param("device", &device_, "", "serial port of the camera's VISCA IN, e.g. /dev/ttyUSB0")
         .required();
     s.param("baud", &baud_, 9600, "line speed (the EVI-D31 speaks 9600 only)").range(1200, 115200);
     s.param("address", &address_, 1, "camera's place on the VISCA daisy chain").range(1, 7);
     s.param("max_pan_rate", &max_pan_rate_, 80.0 * M_PI / 180,
-            "fastest pan, rad/s (EVI-D31: 80 deg/s = speed 18h, faster is capped); also the speed of angle moves")
-        .range(0.06, 1.5).dynamic();
+            "fastest pan, rad/s (EVI-D31: 80 deg/s = speed 18h, faster is capped); also the speed "
+            "of angle moves")
+        .range(0.06, 1.5)
+        .dynamic();
     s.param("max_tilt_rate", &max_tilt_rate_, 50.0 * M_PI / 180,
             "fastest tilt, rad/s (EVI-D31: 50 deg/s = speed 14h, faster is capped)")
-        .range(0.044, 1.0).dynamic();
+        .range(0.044, 1.0)
+        .dynamic();
     s.param("reply_timeout_ms", &timeout_ms_, 500,
             "longest wait for an acknowledge or an inquiry answer before the node fails")
         .range(10, 10000);
     s.param("period_s", &period_s_, 0.05, "time between position inquiries (real-time runs)")
         .range(0.005, 10);
     s.param("command_timeout_s", &command_timeout_s_, 0.5,
-            "a rate command older than this stops the head (0: never)").range(0, 3600);
+            "a rate command older than this stops the head (0: never)")
+        .range(0, 3600);
     s.param("zoom", &zoom_, -1, "zoom position 0 (wide) .. 1023 (tele); -1 leaves it")
-        .range(-1, v::kZoomMax).dynamic();
+        .range(-1, v::kZoomMax)
+        .dynamic();
   }
 
   void start(const Params&) override {
@@ -124,8 +131,12 @@ class ViscaPtz : public Node {
         pan_rate = tilt_rate = 0;  // the controller went quiet: hold still
       const int ps = v::pan_speed_for(pan_rate * 180 / M_PI, max_pan);
       const int ts = v::tilt_speed_for(tilt_rate * 180 / M_PI, max_tilt);
-      const v::PanDir pd = ps == 0 ? v::PanDir::Stop : pan_rate > 0 ? v::PanDir::Left : v::PanDir::Right;
-      const v::TiltDir td = ts == 0 ? v::TiltDir::Stop : tilt_rate > 0 ? v::TiltDir::Up : v::TiltDir::Down;
+      const v::PanDir pd = ps == 0        ? v::PanDir::Stop
+                           : pan_rate > 0 ? v::PanDir::Left
+                                          : v::PanDir::Right;
+      const v::TiltDir td = ts == 0         ? v::TiltDir::Stop
+                            : tilt_rate > 0 ? v::TiltDir::Up
+                                            : v::TiltDir::Down;
       const auto drive = std::make_tuple(ps, static_cast<int>(pd), ts, static_cast<int>(td));
       if (sent_drive_ && *sent_drive_ == drive) return;
       camera_->command(v::pan_tilt_drive(address_, pd, td, std::max(ps, 1), std::max(ts, 1)),
@@ -138,8 +149,9 @@ class ViscaPtz : public Node {
       const auto target = std::make_pair(v::pan_counts_from_deg(-cmd->pan * 180 / M_PI),
                                          v::tilt_counts_from_deg(cmd->tilt * 180 / M_PI));
       if (sent_abs_ && *sent_abs_ == target) return;
-      camera_->command(v::pan_tilt_absolute(address_, max_pan, max_tilt, target.first, target.second),
-                       "Pan-tiltDrive AbsolutePosition");
+      camera_->command(
+          v::pan_tilt_absolute(address_, max_pan, max_tilt, target.first, target.second),
+          "Pan-tiltDrive AbsolutePosition");
       sent_abs_ = target;
       sent_drive_.reset();
     }

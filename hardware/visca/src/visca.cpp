@@ -22,7 +22,8 @@ void check(int v, int lo, int hi, const char* what) {
 // A signed 16-bit value as four bytes 0p 0q 0r 0s, most significant nibble first.
 void put_nibbles(Bytes& b, int value) {
   const uint16_t u = static_cast<uint16_t>(static_cast<int16_t>(value));
-  for (int shift = 12; shift >= 0; shift -= 4) b.push_back(static_cast<uint8_t>((u >> shift) & 0x0F));
+  for (int shift = 12; shift >= 0; shift -= 4)
+    b.push_back(static_cast<uint8_t>((u >> shift) & 0x0F));
 }
 
 int get_nibbles(const Bytes& d, size_t at) {
@@ -41,7 +42,11 @@ Bytes position(uint8_t kind, int address, int pan_speed, int tilt_speed, int pan
     check(pan, 2 * kPanMinCounts, 2 * kPanMaxCounts, "relative pan");
     check(tilt, 2 * kTiltMinCounts, 2 * kTiltMaxCounts, "relative tilt");
   }
-  Bytes b{header(address), 0x01, 0x06, kind, static_cast<uint8_t>(pan_speed),
+  Bytes b{header(address),
+          0x01,
+          0x06,
+          kind,
+          static_cast<uint8_t>(pan_speed),
           static_cast<uint8_t>(tilt_speed)};
   put_nibbles(b, pan);
   put_nibbles(b, tilt);
@@ -68,8 +73,14 @@ Bytes command_cancel(int address, int socket) {
 Bytes pan_tilt_drive(int address, PanDir pan, TiltDir tilt, int pan_speed, int tilt_speed) {
   check(pan_speed, 1, kPanSpeedMax, "pan speed");
   check(tilt_speed, 1, kTiltSpeedMax, "tilt speed");
-  return {header(address), 0x01, 0x06, 0x01, static_cast<uint8_t>(pan_speed),
-          static_cast<uint8_t>(tilt_speed), static_cast<uint8_t>(pan), static_cast<uint8_t>(tilt),
+  return {header(address),
+          0x01,
+          0x06,
+          0x01,
+          static_cast<uint8_t>(pan_speed),
+          static_cast<uint8_t>(tilt_speed),
+          static_cast<uint8_t>(pan),
+          static_cast<uint8_t>(tilt),
           0xFF};
 }
 
@@ -89,11 +100,13 @@ Bytes pan_tilt_reset(int address) { return {header(address), 0x01, 0x06, 0x05, 0
 Bytes zoom_stop(int address) { return {header(address), 0x01, 0x04, 0x07, 0x00, 0xFF}; }
 Bytes zoom_tele(int address, std::optional<int> speed) {
   if (speed) check(*speed, 2, 7, "zoom speed");
-  return {header(address), 0x01, 0x04, 0x07, static_cast<uint8_t>(speed ? 0x20 | *speed : 0x02), 0xFF};
+  return {
+      header(address), 0x01, 0x04, 0x07, static_cast<uint8_t>(speed ? 0x20 | *speed : 0x02), 0xFF};
 }
 Bytes zoom_wide(int address, std::optional<int> speed) {
   if (speed) check(*speed, 2, 7, "zoom speed");
-  return {header(address), 0x01, 0x04, 0x07, static_cast<uint8_t>(speed ? 0x30 | *speed : 0x03), 0xFF};
+  return {
+      header(address), 0x01, 0x04, 0x07, static_cast<uint8_t>(speed ? 0x30 | *speed : 0x03), 0xFF};
 }
 Bytes zoom_direct(int address, int pos) {
   check(pos, 0, kZoomMax, "zoom position");
@@ -107,7 +120,8 @@ Bytes zoom_position_inquiry(int address) { return {header(address), 0x09, 0x04, 
 
 int pan_counts_from_deg(double deg) {
   if (!std::isfinite(deg)) throw ViscaRangeError("VISCA pan angle is not finite");
-  return std::clamp(static_cast<int>(std::lround(deg * kPanCountsPerDeg)), kPanMinCounts, kPanMaxCounts);
+  return std::clamp(static_cast<int>(std::lround(deg * kPanCountsPerDeg)), kPanMinCounts,
+                    kPanMaxCounts);
 }
 int tilt_counts_from_deg(double deg) {
   if (!std::isfinite(deg)) throw ViscaRangeError("VISCA tilt angle is not finite");
@@ -123,12 +137,18 @@ int tilt_speed_for(double deg_per_s, int max_step) {
 
 std::string error_name(uint8_t code) {
   switch (code) {
-    case 0x01: return "message length error";
-    case 0x02: return "syntax error";
-    case 0x03: return "command buffer full";
-    case 0x04: return "command cancelled";
-    case 0x05: return "no socket (to be cancelled)";
-    case 0x41: return "command not executable";
+    case 0x01:
+      return "message length error";
+    case 0x02:
+      return "syntax error";
+    case 0x03:
+      return "command buffer full";
+    case 0x04:
+      return "command cancelled";
+    case 0x05:
+      return "no socket (to be cancelled)";
+    case 0x41:
+      return "command not executable";
     default: {
       char s[16];
       std::snprintf(s, sizeof s, "error 0x%02X", code);
@@ -173,7 +193,8 @@ Reply parse_reply(const Bytes& p) {
   }
   // Replies go to the controller (receiver 0) from a camera 1..7.
   r.address = (p[0] >> 4) & 0x07;
-  if ((p[0] & 0x0F) != 0 || r.address == 0) throw bad("header is not a camera's reply to the controller (z0)");
+  if ((p[0] & 0x0F) != 0 || r.address == 0)
+    throw bad("header is not a camera's reply to the controller (z0)");
   const uint8_t type = p[1] & 0xF0;
   r.socket = p[1] & 0x0F;
   if (p.size() == 3 && p[1] == 0x38) {
@@ -191,8 +212,9 @@ Reply parse_reply(const Bytes& p) {
     r.kind = ReplyKind::Error;
     r.error = p[2];
   } else {
-    throw bad("not an acknowledge (z0 4y FF), completion (z0 5y FF), error (z0 6y ee FF) or "
-              "inquiry answer (z0 50 .. FF)");
+    throw bad(
+        "not an acknowledge (z0 4y FF), completion (z0 5y FF), error (z0 6y ee FF) or "
+        "inquiry answer (z0 50 .. FF)");
   }
   return r;
 }
@@ -221,18 +243,23 @@ std::optional<Reply> ReplyReader::next() {
 
 PanTiltCounts decode_pan_tilt_position(const Reply& r) {
   if (r.kind != ReplyKind::Inquiry || r.data.size() != 8)
-    throw ViscaFramingError("VISCA reply [" + hex(r.raw) + "] is not a Pan-tiltPosInq answer "
-                            "(y0 50 0w 0w 0w 0w 0z 0z 0z 0z FF)", r.raw);
+    throw ViscaFramingError("VISCA reply [" + hex(r.raw) +
+                                "] is not a Pan-tiltPosInq answer "
+                                "(y0 50 0w 0w 0w 0w 0z 0z 0z 0z FF)",
+                            r.raw);
   for (uint8_t b : r.data)
     if (b & 0xF0)
-      throw ViscaFramingError("VISCA reply [" + hex(r.raw) + "]: position nibbles must be 0p", r.raw);
+      throw ViscaFramingError("VISCA reply [" + hex(r.raw) + "]: position nibbles must be 0p",
+                              r.raw);
   return {get_nibbles(r.data, 0), get_nibbles(r.data, 4)};
 }
 
 int decode_zoom_position(const Reply& r) {
   if (r.kind != ReplyKind::Inquiry || r.data.size() != 4)
-    throw ViscaFramingError("VISCA reply [" + hex(r.raw) + "] is not a ZoomPosInq answer "
-                            "(y0 50 0p 0q 0r 0s FF)", r.raw);
+    throw ViscaFramingError("VISCA reply [" + hex(r.raw) +
+                                "] is not a ZoomPosInq answer "
+                                "(y0 50 0p 0q 0r 0s FF)",
+                            r.raw);
   for (uint8_t b : r.data)
     if (b & 0xF0)
       throw ViscaFramingError("VISCA reply [" + hex(r.raw) + "]: zoom nibbles must be 0p", r.raw);

@@ -78,7 +78,8 @@ void ViscaCamera::initialize() {
       fail("no reply to AddressSet (88 30 01 FF) within " + std::to_string(timeout_ms_) +
            " ms: is the camera powered, the cable a VISCA (crossed) cable, the baud rate 9600?");
     if (r->kind == ReplyKind::NetworkChange) continue;
-    if (r->kind != ReplyKind::AddressSet) fail("unexpected reply [" + hex(r->raw) + "] to AddressSet");
+    if (r->kind != ReplyKind::AddressSet)
+      fail("unexpected reply [" + hex(r->raw) + "] to AddressSet");
     const int cameras = r->next_address - 1;
     if (address_ > cameras)
       fail("address " + std::to_string(address_) + " requested but the chain has " +
@@ -88,7 +89,8 @@ void ViscaCamera::initialize() {
   send_packet(if_clear_broadcast(), "IF_Clear");
   for (;;) {
     auto r = read_reply(timeout_ms_, "the IF_Clear reply (88 01 00 01 FF)");
-    if (!r) fail("no reply to IF_Clear (88 01 00 01 FF) within " + std::to_string(timeout_ms_) + " ms");
+    if (!r)
+      fail("no reply to IF_Clear (88 01 00 01 FF) within " + std::to_string(timeout_ms_) + " ms");
     if (r->kind == ReplyKind::IfClear) break;
     if (r->kind != ReplyKind::NetworkChange && r->kind != ReplyKind::Completion)
       fail("unexpected reply [" + hex(r->raw) + "] to IF_Clear");
@@ -108,7 +110,9 @@ int ViscaCamera::command(const Bytes& packet, const std::string& name, bool wait
         fail("reply [" + hex(r->raw) + "] from camera " + std::to_string(r->address) +
              " while waiting for camera " + std::to_string(address_));
       switch (r->kind) {
-        case ReplyKind::Ack: socket = r->socket; break;
+        case ReplyKind::Ack:
+          socket = r->socket;
+          break;
         case ReplyKind::Completion:  // an earlier command finishing (or one done at once)
           if (r->socket == 0) socket = 0;
           break;
@@ -124,12 +128,14 @@ int ViscaCamera::command(const Bytes& packet, const std::string& name, bool wait
             break;
           }
           if (r->error == 0x04) break;  // the cancelled earlier command
-          throw ViscaCommandError("VISCA camera " + std::to_string(address_) + " on " +
-                                      port_->path() + ": " + what + " refused: " +
-                                      error_name(r->error) + " (reply " + hex(r->raw) + ")",
-                                  r->error);
-        case ReplyKind::NetworkChange: break;
-        default: fail("unexpected reply [" + hex(r->raw) + "] to " + what);
+          throw ViscaCommandError(
+              "VISCA camera " + std::to_string(address_) + " on " + port_->path() + ": " + what +
+                  " refused: " + error_name(r->error) + " (reply " + hex(r->raw) + ")",
+              r->error);
+        case ReplyKind::NetworkChange:
+          break;
+        default:
+          fail("unexpected reply [" + hex(r->raw) + "] to " + what);
       }
     }
     if (socket == -2) continue;
@@ -140,10 +146,10 @@ int ViscaCamera::command(const Bytes& packet, const std::string& name, bool wait
         if (!r) fail("no completion of " + what + " within " + std::to_string(t) + " ms");
         if (r->kind == ReplyKind::Completion && r->socket == socket) break;
         if (r->kind == ReplyKind::Error && r->socket == socket)
-          throw ViscaCommandError("VISCA camera " + std::to_string(address_) + " on " +
-                                      port_->path() + ": " + what + " failed: " +
-                                      error_name(r->error) + " (reply " + hex(r->raw) + ")",
-                                  r->error);
+          throw ViscaCommandError(
+              "VISCA camera " + std::to_string(address_) + " on " + port_->path() + ": " + what +
+                  " failed: " + error_name(r->error) + " (reply " + hex(r->raw) + ")",
+              r->error);
       }
     }
     return socket;

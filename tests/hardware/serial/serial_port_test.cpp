@@ -1,4 +1,6 @@
 // SerialPort over a real pseudo-terminal: bytes both ways, timeouts, hangup, bad paths.
+#include "tether/hw/serial_port.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -7,7 +9,6 @@
 
 #include "tether/hw/device_simulator.hpp"
 #include "tether/hw/pty_pair.hpp"
-#include "tether/hw/serial_port.hpp"
 
 using tether::hw::PtyPair;
 using tether::hw::SerialDisconnected;
@@ -102,7 +103,8 @@ TEST(SerialPort, BadPathNamesThePathAndTheCause) {
     SerialPort::open("/dev/tether-no-such-port", 9600);
     FAIL() << "no error";
   } catch (const SerialError& e) {
-    EXPECT_NE(std::string(e.what()).find("/dev/tether-no-such-port"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/dev/tether-no-such-port"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("No such file"), std::string::npos) << e.what();
   }
 }

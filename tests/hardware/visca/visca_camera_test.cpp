@@ -1,10 +1,11 @@
 // ViscaCamera (the driver's serial session) against the simulated EVI-D31 on a pty.
+#include "tether/hw/visca_camera.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <thread>
 
-#include "tether/hw/visca_camera.hpp"
 #include "visca_device_sim.hpp"
 
 namespace v = tether::hw::visca;

@@ -176,7 +176,8 @@ void ViscaDeviceSim::handle_command(const Bytes& p) {
   if (pan_tilt && (p[3] == 0x02 || p[3] == 0x03) && n == 15) {  // Absolute/Relative
     const int vv = p[4], ww = p[5];
     int pan = 0, tilt = 0;
-    if (vv < 1 || vv > 0x18 || ww < 1 || ww > 0x14 || !nibbles(p, 6, pan) || !nibbles(p, 10, tilt)) {
+    if (vv < 1 || vv > 0x18 || ww < 1 || ww > 0x14 || !nibbles(p, 6, pan) ||
+        !nibbles(p, 10, tilt)) {
       syntax_error();
       return;
     }

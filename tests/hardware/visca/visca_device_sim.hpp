@@ -24,7 +24,7 @@ class ViscaDeviceSim : public tether::hw::DeviceSimulator {
     double pan = 0, tilt = 0;          ///< counts (VISCA sign: pan > 0 right, tilt > 0 up)
     double pan_vel = 0, tilt_vel = 0;  ///< counts/s while driving
     double zoom = 0;
-    int address = 0;                   ///< 0 until AddressSet
+    int address = 0;  ///< 0 until AddressSet
     bool resetting = false;
   };
   State state() const;

@@ -33,15 +33,18 @@ TEST(ViscaProtocol, CommandsAreTheManualsBytes) {
   EXPECT_EQ(v::zoom_wide(1), (Bytes{0x81, 0x01, 0x04, 0x07, 0x03, 0xFF}));
   EXPECT_EQ(v::zoom_tele(1, 7), (Bytes{0x81, 0x01, 0x04, 0x07, 0x27, 0xFF}));
   EXPECT_EQ(v::zoom_wide(1, 2), (Bytes{0x81, 0x01, 0x04, 0x07, 0x32, 0xFF}));
-  EXPECT_EQ(v::zoom_direct(1, 0x3FF), (Bytes{0x81, 0x01, 0x04, 0x47, 0x00, 0x03, 0x0F, 0x0F, 0xFF}));
+  EXPECT_EQ(v::zoom_direct(1, 0x3FF),
+            (Bytes{0x81, 0x01, 0x04, 0x47, 0x00, 0x03, 0x0F, 0x0F, 0xFF}));
   EXPECT_EQ(v::pan_tilt_position_inquiry(1), (Bytes{0x81, 0x09, 0x06, 0x12, 0xFF}));
   EXPECT_EQ(v::zoom_position_inquiry(1), (Bytes{0x81, 0x09, 0x04, 0x47, 0xFF}));
   EXPECT_EQ(v::command_cancel(1, 2), (Bytes{0x81, 0x22, 0xFF}));
 }
 
 TEST(ViscaProtocol, OutOfRangeParametersAreRefused) {
-  EXPECT_THROW(v::pan_tilt_drive(1, v::PanDir::Left, v::TiltDir::Stop, 0x19, 1), v::ViscaRangeError);
-  EXPECT_THROW(v::pan_tilt_drive(1, v::PanDir::Left, v::TiltDir::Stop, 1, 0x15), v::ViscaRangeError);
+  EXPECT_THROW(v::pan_tilt_drive(1, v::PanDir::Left, v::TiltDir::Stop, 0x19, 1),
+               v::ViscaRangeError);
+  EXPECT_THROW(v::pan_tilt_drive(1, v::PanDir::Left, v::TiltDir::Stop, 1, 0x15),
+               v::ViscaRangeError);
   EXPECT_THROW(v::pan_tilt_drive(1, v::PanDir::Left, v::TiltDir::Stop, 0, 1), v::ViscaRangeError);
   EXPECT_THROW(v::pan_tilt_absolute(1, 1, 1, 881, 0), v::ViscaRangeError);
   EXPECT_THROW(v::pan_tilt_absolute(1, 1, 1, 0, -301), v::ViscaRangeError);
@@ -59,7 +62,7 @@ TEST(ViscaProtocol, OutOfRangeParametersAreRefused) {
 TEST(ViscaProtocol, EviD31Units) {
   EXPECT_EQ(v::pan_counts_from_deg(100), 880);
   EXPECT_EQ(v::pan_counts_from_deg(-100), -880);
-  EXPECT_EQ(v::pan_counts_from_deg(10), 88);  // the manual: 88 steps turn 10 degrees
+  EXPECT_EQ(v::pan_counts_from_deg(10), 88);    // the manual: 88 steps turn 10 degrees
   EXPECT_EQ(v::pan_counts_from_deg(170), 880);  // clamped to the mechanism
   EXPECT_EQ(v::tilt_counts_from_deg(25), 300);
   EXPECT_EQ(v::tilt_counts_from_deg(-30), -300);
@@ -67,8 +70,8 @@ TEST(ViscaProtocol, EviD31Units) {
   EXPECT_DOUBLE_EQ(v::tilt_deg_from_counts(0x12C), 25);
   EXPECT_EQ(v::pan_speed_for(80), 0x18);
   EXPECT_EQ(v::pan_speed_for(300), 0x18);
-  EXPECT_EQ(v::pan_speed_for(-10), 3);   // 3 * 80/24 = 10 deg/s
-  EXPECT_EQ(v::pan_speed_for(1), 0);     // under half a step: stop
+  EXPECT_EQ(v::pan_speed_for(-10), 3);  // 3 * 80/24 = 10 deg/s
+  EXPECT_EQ(v::pan_speed_for(1), 0);    // under half a step: stop
   EXPECT_EQ(v::tilt_speed_for(50), 0x14);
   EXPECT_EQ(v::tilt_speed_for(12.5), 5);
   EXPECT_EQ(v::pan_speed_for(80, 0x0A), 0x0A);
@@ -87,8 +90,11 @@ TEST(ViscaProtocol, RepliesAreParsed) {
   struct {
     uint8_t code;
     const char* name;
-  } errors[] = {{0x02, "syntax error"}, {0x03, "command buffer full"}, {0x04, "command cancelled"},
-                {0x05, "no socket"}, {0x41, "command not executable"}};
+  } errors[] = {{0x02, "syntax error"},
+                {0x03, "command buffer full"},
+                {0x04, "command cancelled"},
+                {0x05, "no socket"},
+                {0x41, "command not executable"}};
   for (auto e : errors) {
     r = v::parse_reply({0x90, 0x61, e.code, 0xFF});
     EXPECT_EQ(r.kind, v::ReplyKind::Error);
@@ -112,12 +118,12 @@ TEST(ViscaProtocol, RepliesAreParsed) {
 
 TEST(ViscaProtocol, MalformedRepliesAreRejectedWithTheirBytes) {
   const Bytes bad[] = {
-      {0x90, 0xFF},                          // too short
-      {0x10, 0x41, 0xFF},                    // no header
-      {0x91, 0x41, 0xFF},                    // addressed to a camera, not the controller
-      {0x90, 0x71, 0xFF},                    // no such reply type
+      {0x90, 0xFF},        // too short
+      {0x10, 0x41, 0xFF},  // no header
+      {0x91, 0x41, 0xFF},  // addressed to a camera, not the controller
+      {0x90, 0x71, 0xFF},  // no such reply type
       {0x90, 0x50, 0x1F, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xFF},  // not nibbles
-      {0x90, 0xC1, 0x41, 0xFF},              // bit 7 inside
+      {0x90, 0xC1, 0x41, 0xFF},                                            // bit 7 inside
   };
   for (const Bytes& b : bad) {
     try {

@@ -3,10 +3,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <thread>
-
 #include <tether/testing.hpp>
 #include <tether/types.hpp>
+#include <thread>
 
 #include "tether/hw/visca.hpp"
 #include "visca_device_sim.hpp"
@@ -59,10 +58,13 @@ TEST(ViscaPtz, RatesDriveTheHeadAndStateFollows) {
   const auto st = h.outputs<PanTiltCommand>("state");
   ASSERT_GE(st.size(), 5u);
   const PanTiltCommand& last = *st.back();
-  EXPECT_GT(last.pan, 0.1);   // left is positive, as pan_tilt_pd expects
+  EXPECT_GT(last.pan, 0.1);  // left is positive, as pan_tilt_pd expects
   EXPECT_GT(last.tilt, 0.05);
   EXPECT_FALSE(last.rates);
-  EXPECT_NEAR(last.pan_rate, 20 * M_PI / 180, 0.12);
+  // Each state's rate is a difference of whole counts over one period: noisy, right on average.
+  double mean_rate = 0;
+  for (size_t i = st.size() - 4; i < st.size(); ++i) mean_rate += st[i]->pan_rate / 4;
+  EXPECT_NEAR(mean_rate, 20 * M_PI / 180, 0.06);
   // The state is the camera's own answer: the simulator's pan (VISCA: right positive).
   EXPECT_NEAR(last.pan, -sim.state().pan / 8.8 * M_PI / 180, 0.05);
 
@@ -96,14 +98,16 @@ TEST(ViscaPtz, AnglesGoThereAtTheSpeedLimit) {
   PanTiltCommand cmd;
   cmd.pan = -0.5, cmd.tilt = 0.2;  // 28.65 deg right = 252 counts, 11.46 deg up = 138
   run_for(h, 1.2, &cmd);
-  EXPECT_TRUE(contains(sim.received(), {0x81, 0x01, 0x06, 0x02, 0x0C, 0x14, 0x00, 0x00, 0x0F,
-                                        0x0C, 0x00, 0x00, 0x08, 0x0A, 0xFF}))
+  EXPECT_TRUE(contains(sim.received(), {0x81, 0x01, 0x06, 0x02, 0x0C, 0x14, 0x00, 0x00, 0x0F, 0x0C,
+                                        0x00, 0x00, 0x08, 0x0A, 0xFF}))
       << v::hex(sim.received());
   // Sent once, not every round.
   const Bytes r = sim.received();
   const Bytes abs = {0x81, 0x01, 0x06, 0x02};
   int n = 0;
-  for (auto it = r.begin(); (it = std::search(it, r.end(), abs.begin(), abs.end())) != r.end(); ++it) ++n;
+  for (auto it = r.begin(); (it = std::search(it, r.end(), abs.begin(), abs.end())) != r.end();
+       ++it)
+    ++n;
   EXPECT_EQ(n, 1);
   const auto st = h.outputs<PanTiltCommand>("state");
   ASSERT_FALSE(st.empty());

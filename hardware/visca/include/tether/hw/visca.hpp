@@ -37,14 +37,16 @@ struct ViscaRangeError : std::invalid_argument {
 };
 
 // Commands. `address` is the camera's, 1..7.
-Bytes address_set();                      ///< 88 30 01 FF: number the daisy chain from 1
-Bytes if_clear_broadcast();               ///< 88 01 00 01 FF: clear every camera's buffers
-Bytes if_clear(int address);              ///< 8x 01 00 01 FF
+Bytes address_set();                            ///< 88 30 01 FF: number the daisy chain from 1
+Bytes if_clear_broadcast();                     ///< 88 01 00 01 FF: clear every camera's buffers
+Bytes if_clear(int address);                    ///< 8x 01 00 01 FF
 Bytes command_cancel(int address, int socket);  ///< 8x 2p FF
 Bytes pan_tilt_drive(int address, PanDir pan, TiltDir tilt, int pan_speed, int tilt_speed);
 Bytes pan_tilt_stop(int address);  ///< drive stop (speeds 01, directions 03)
-Bytes pan_tilt_absolute(int address, int pan_speed, int tilt_speed, int pan_counts, int tilt_counts);
-Bytes pan_tilt_relative(int address, int pan_speed, int tilt_speed, int pan_counts, int tilt_counts);
+Bytes pan_tilt_absolute(int address, int pan_speed, int tilt_speed, int pan_counts,
+                        int tilt_counts);
+Bytes pan_tilt_relative(int address, int pan_speed, int tilt_speed, int pan_counts,
+                        int tilt_counts);
 Bytes pan_tilt_home(int address);   ///< 8x 01 06 04 FF
 Bytes pan_tilt_reset(int address);  ///< 8x 01 06 05 FF: re-initialise the mechanism
 Bytes zoom_stop(int address);
@@ -76,12 +78,12 @@ enum class ReplyKind {
 
 struct Reply {
   ReplyKind kind = ReplyKind::Ack;
-  int address = 0;        ///< the camera that sent it (0 for broadcasts)
-  int socket = 0;         ///< Ack, Completion, Error
-  uint8_t error = 0;      ///< Error: 01 length, 02 syntax, 03 buffer full, 04 cancelled, ...
-  int next_address = 0;   ///< AddressSet
-  Bytes data;             ///< Inquiry: the bytes between 50 and FF
-  Bytes raw;              ///< the whole packet
+  int address = 0;       ///< the camera that sent it (0 for broadcasts)
+  int socket = 0;        ///< Ack, Completion, Error
+  uint8_t error = 0;     ///< Error: 01 length, 02 syntax, 03 buffer full, 04 cancelled, ...
+  int next_address = 0;  ///< AddressSet
+  Bytes data;            ///< Inquiry: the bytes between 50 and FF
+  Bytes raw;             ///< the whole packet
 };
 
 /// "syntax error", "command buffer full", ...; "error 0xNN" for codes the manual lacks.
@@ -92,7 +94,8 @@ std::string hex(const Bytes& b);
 /// A reply that breaks the framing rules, with the offending bytes.
 struct ViscaFramingError : std::runtime_error {
   Bytes bytes;
-  ViscaFramingError(const std::string& what, Bytes b) : std::runtime_error(what), bytes(std::move(b)) {}
+  ViscaFramingError(const std::string& what, Bytes b)
+      : std::runtime_error(what), bytes(std::move(b)) {}
 };
 
 /// Parses one complete packet (header .. FF). Throws ViscaFramingError when it is not a reply
