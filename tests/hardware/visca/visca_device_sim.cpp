@@ -209,7 +209,8 @@ void ViscaDeviceSim::handle_command(const Bytes& p) {
     }
     s_.pan_vel = s_.tilt_vel = 0;
     s_.resetting = p[3] == 0x05;
-    move_ = Move{0, 0, pan_counts_per_s(0x18), tilt_counts_per_s(0x14), *s};
+    move_ = Move{0, 0, pan_counts_per_s(0x18), tilt_counts_per_s(0x14), *s,
+                 s_.resetting ? 1.5 : 0.0};
     send({z, static_cast<uint8_t>(0x40 | *s), 0xFF});
     return;
   }
@@ -257,7 +258,8 @@ void ViscaDeviceSim::on_tick(double dt) {
   if (move_) {
     const bool p = approach(s_.pan, move_->pan_goal, move_->pan_speed, dt);
     const bool t = approach(s_.tilt, move_->tilt_goal, move_->tilt_speed, dt);
-    if (p && t) {
+    move_->busy_s -= dt;
+    if (p && t && move_->busy_s <= 0) {
       const int socket = move_->socket;
       move_.reset();
       s_.resetting = false;

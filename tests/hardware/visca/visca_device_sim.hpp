@@ -52,6 +52,7 @@ class ViscaDeviceSim : public tether::hw::DeviceSimulator {
   struct Move {
     double pan_goal = 0, tilt_goal = 0, pan_speed = 0, tilt_speed = 0;  // counts, counts/s
     int socket = 0;
+    double busy_s = 0;  // Reset: the sweep to the limits and back before it counts as done
   };
   std::optional<Move> move_;
   struct ZoomMove {
