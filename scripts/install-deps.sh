@@ -10,6 +10,7 @@ packages=(
   gstreamer1.0-tools gstreamer1.0-plugins-base python3-statsmodels
   clang libclang-rt-14-dev
   libtorch-dev
+  libwebsocketpp-dev libasio-dev chromium
 )
 missing=()
 for p in "${packages[@]}"; do

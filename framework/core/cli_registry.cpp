@@ -26,6 +26,15 @@ CommandRegistrar::CommandRegistrar(CommandSetup setup, const char* cli11_version
       {std::move(setup), object_of(__builtin_return_address(0)), cli11_version});
 }
 
+std::vector<RunExtension>& run_extensions() {
+  static std::vector<RunExtension> extensions;
+  return extensions;
+}
+
+RunExtensionRegistrar::RunExtensionRegistrar(RunExtension extension) {
+  run_extensions().push_back(std::move(extension));
+}
+
 void fail(int exit_code) { throw ExitRequest{exit_code}; }
 
 void load_plugins() {

@@ -93,6 +93,7 @@ std::vector<ParamState> NodeRunner::current_params() const {
 }
 
 void NodeRunner::emit(int output, Packet p) {
+  if (tapped && tapped[output].load(std::memory_order_relaxed)) (*tap)(index, output, p);
   auto& queues = outputs[output];
   for (size_t i = 0; i + 1 < queues.size(); ++i) queues[i]->push(p, shared.abort, may_block);
   if (!queues.empty()) queues.back()->push(std::move(p), shared.abort, may_block);
@@ -130,8 +131,10 @@ void NodeRunner::run_process() {
   }
   int64_t t0 = now_ns();
   // Only stamps on the steady clock make a latency (replayed logs keep their recorded times).
-  if (measure_latency && t0 >= ctx_.stamp_ns() && t0 - ctx_.stamp_ns() < 3'600'000'000'000)
+  if (measure_latency && t0 >= ctx_.stamp_ns() && t0 - ctx_.stamp_ns() < 3'600'000'000'000) {
+    std::lock_guard<std::mutex> lock(stats_mutex);
     latency.add(t0 - ctx_.stamp_ns());
+  }
   busy_since.store(t0, std::memory_order_relaxed);
   try {
     gn.node->process(ctx_);
@@ -142,7 +145,10 @@ void NodeRunner::run_process() {
   }
   int64_t t1 = now_ns();
   busy_since.store(0, std::memory_order_relaxed);
-  durations.add(t1 - t0);
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex);
+    durations.add(t1 - t0);
+  }
   if (shared.tracing && shared.trace_count.fetch_add(1, std::memory_order_relaxed) < shared.trace_limit)
     trace.push_back({t0, t1 - t0, thread});
   for (int p : trigger_ports_) ctx_.in_[p] = Packet();  // release the payloads now

@@ -68,8 +68,9 @@ class NodeRunner {
   bool outputs_have_room() const;
 
   Spec& spec;      ///< this run's declaration (its bound fields point into gn.node)
-  LatencyHistogram durations;  ///< process() times
-  LatencyHistogram latency;    ///< sinks, real-time: capture stamp to process()
+  LatencyHistogram durations;  ///< process() times, under stats_mutex
+  LatencyHistogram latency;    ///< sinks, real-time: capture stamp to process(), under stats_mutex
+  mutable std::mutex stats_mutex;  ///< Runtime::live_stats reads the histograms during a run
   bool measure_latency = false;
   std::vector<TraceEvent> trace;
   std::atomic<int64_t> busy_since{0};  ///< inside process() since (0: not)
@@ -89,6 +90,10 @@ class NodeRunner {
   void finish();  ///< marks done and closes every output
 
   void emit(int output, Packet p);
+  /// Runtime::set_output_tap: called for outputs whose flag is on (`tapped[output]`).
+  int index = -1;  ///< in graph.nodes
+  const Runtime::OutputTap* tap = nullptr;
+  const std::atomic<bool>* tapped = nullptr;
   bool stopping() const { return shared.stopping.load(std::memory_order_relaxed); }
   void sleep_until(int64_t steady_ns);
 

@@ -34,6 +34,11 @@ class RunSession {
   /// Stops every started node (once).
   void stop();
   RunResult result(double wall_s);
+  /// Statistics so far (Runtime::live_stats), from any thread while the run goes.
+  RunResult live() const;
+  /// Runtime::set_output_tap: every runner calls `tap` for its outputs flagged in `tapped`.
+  void set_taps(const Runtime::OutputTap* tap,
+                const std::vector<std::unique_ptr<std::atomic<bool>[]>>& tapped);
 
   /// Checked change from any thread; "" when accepted.
   std::string set_param(int node, const std::string& param, const ConfigValue& value);
@@ -57,6 +62,7 @@ class RunSession {
   std::vector<int> started_;
   std::vector<NodeRunner*> sources_, others_;
   uint64_t round_ = 0;
+  std::atomic<int64_t> started_ns_{0};
   bool stopped_ = false;
   bool interrupted_ = false;
 };

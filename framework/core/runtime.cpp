@@ -116,6 +116,7 @@ class Supervisor {
 NodeStats node_stats(const NodeRunner& r) {
   NodeStats s;
   s.name = r.gn.desc.name;
+  std::lock_guard<std::mutex> lock(r.stats_mutex);
   const LatencyHistogram& d = r.durations;
   s.messages = d.count();
   if (d.count() > 0) {
@@ -198,8 +199,10 @@ bool RunSession::prepare() {
     gn.spec = std::move(spec);
     gn.node = std::move(node);
   }
-  for (auto& gn : graph_.nodes)
+  for (auto& gn : graph_.nodes) {
     runners_.push_back(std::make_unique<NodeRunner>(gn, gn.spec, shared_));
+    runners_.back()->index = static_cast<int>(runners_.size()) - 1;
+  }
   for (const auto& e : graph_.edges) {
     // An edge into a latest() input carries a value, not a stream: it never blocks.
     bool latest = graph_.nodes[e.to].spec.inputs()[e.to_port].mode == InputMode::Latest;
@@ -293,6 +296,7 @@ void RunSession::run() {
                      "): the system's limit on threads or memory is reached");
     return;
   }
+  started_ns_ = now_ns();
   if (options_.deterministic) {
     while (round()) {
     }
@@ -312,6 +316,31 @@ void RunSession::stop() {
     } catch (const std::exception& e) {
       shared_.fail(gn.desc.name, std::string("stop: ") + e.what());
     }
+  }
+}
+
+RunResult RunSession::live() const {
+  RunResult result;
+  const int64_t t0 = started_ns_.load();
+  result.wall_s = t0 ? (now_ns() - t0) / 1e9 : 0;
+  for (const auto& r : runners_) result.nodes.push_back(node_stats(*r));
+  for (size_t e = 0; e < graph_.edges.size(); ++e) {
+    EdgeStats s;
+    s.from = endpoint(graph_.edges[e].desc, true);
+    s.to = endpoint(graph_.edges[e].desc, false);
+    s.delivered = queues_[e]->delivered.load();
+    s.dropped = queues_[e]->dropped.load();
+    s.depth = queues_[e]->size();
+    result.edges.push_back(s);
+  }
+  return result;
+}
+
+void RunSession::set_taps(const Runtime::OutputTap* tap,
+                          const std::vector<std::unique_ptr<std::atomic<bool>[]>>& tapped) {
+  for (size_t i = 0; i < runners_.size(); ++i) {
+    runners_[i]->tap = tap;
+    runners_[i]->tapped = tap ? tapped[i].get() : nullptr;
   }
 }
 
@@ -363,7 +392,13 @@ static std::atomic<Runtime*> g_signal_runtime{nullptr};
 static std::atomic<int> g_signal_count{0};
 static std::atomic<int> g_first_signal{0};
 
-Runtime::Runtime(Graph& graph) : graph_(graph) {}
+Runtime::Runtime(Graph& graph) : graph_(graph) {
+  for (const auto& gn : graph_.nodes) {
+    const size_t n = gn.spec.outputs().size();
+    tapped_.push_back(std::make_unique<std::atomic<bool>[]>(n));
+    for (size_t o = 0; o < n; ++o) tapped_.back()[o].store(false);
+  }
+}
 Runtime::~Runtime() = default;
 
 void Runtime::request_stop() { stop_requests_.fetch_add(1); }
@@ -371,6 +406,7 @@ void Runtime::request_stop() { stop_requests_.fetch_add(1); }
 RunResult Runtime::run(const RunOptions& options) {
   int64_t t_start = now_ns();
   detail::RunSession session(graph_, options, stop_requests_);
+  std::shared_ptr<const OutputTap> tap;  // kept for the run even if set_output_tap changes it
   bool ready;
   {
     std::lock_guard<std::mutex> lock(session_mutex_);
@@ -381,6 +417,8 @@ RunResult Runtime::run(const RunOptions& options) {
         session.set_listener([l](const std::string& n, const std::string& p,
                                  const ParamValue& v) { (*l)(n, p, v); });
       }
+      tap = tap_;
+      session.set_taps(tap.get(), tapped_);
       session_ = &session;
     }
   }
@@ -428,6 +466,23 @@ void Runtime::set_param_listener(ParamListener listener) {
   listener_ = listener ? std::make_shared<ParamListener>(std::move(listener)) : nullptr;
 }
 
+RunResult Runtime::live_stats() const {
+  std::lock_guard<std::mutex> lock(session_mutex_);
+  return session_ ? session_->live() : RunResult{};
+}
+
+void Runtime::set_output_tap(OutputTap tap) {
+  std::lock_guard<std::mutex> lock(session_mutex_);
+  tap_ = tap ? std::make_shared<const OutputTap>(std::move(tap)) : nullptr;
+}
+
+void Runtime::tap_output(int node, int output, bool on) {
+  if (node < 0 || static_cast<size_t>(node) >= tapped_.size() || output < 0 ||
+      static_cast<size_t>(output) >= graph_.nodes[node].spec.outputs().size())
+    throw std::out_of_range("tap_output: no output " + std::to_string(output) + " on node " +
+                            std::to_string(node));
+  tapped_[node][output].store(on, std::memory_order_relaxed);
+}
 
 static void on_signal(int sig) {
   int expected = 0;

@@ -54,14 +54,19 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
                 "(0: one per core; -1: a thread per node)")
       ->capture_default_str()
       ->check(CLI::Range(-1, 1024));
+  for (const auto& ext : run_extensions()) ext.add_options(*c);  // --live (plugins/live)
   c->callback([=] {
     auto g = load_or_exit(*args);
     Runtime rt(*g);
+    std::vector<std::shared_ptr<void>> beside;  // released after the run
+    for (const auto& ext : run_extensions())
+      if (auto h = ext.attach(rt, *opts, args->file)) beside.push_back(std::move(h));
     install_signal_handlers(&rt);
     spdlog::info("running {} ({} nodes, {} edges, {} scheduler)", args->file, g->nodes.size(),
                  g->edges.size(), opts->deterministic ? "deterministic" : "real-time");
     RunResult r = rt.run(*opts);
     install_signal_handlers(nullptr);
+    beside.clear();
     if (*stats) std::cerr << r.stats_table();
     if (!opts->trace_path.empty()) spdlog::info("trace written to {}", opts->trace_path);
     if (!r.ok) {

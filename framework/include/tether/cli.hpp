@@ -16,12 +16,17 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace CLI {
 class App;
 }
+namespace tether {
+class Runtime;
+struct RunOptions;
+}  // namespace tether
 
 namespace tether::cli {
 
@@ -42,6 +47,24 @@ struct CommandRegistrar {
 /// Every command registered so far, in registration order: the executable's own first, then
 /// the plugins' in load order. `tether` adds them to its CLI::App before parsing.
 std::vector<Command>& registered_commands();
+
+/// Something that works beside a graph in `tether run` (the live view of plugins/live):
+/// `add_options` adds its options to the run subcommand; `attach` is called once the graph is
+/// valid, before it runs, and returns what must live as long as the run (released after it),
+/// or null when its options were not given. It throws to refuse the run (the message is
+/// printed, exit code 1) or calls fail().
+struct RunExtension {
+  std::function<void(CLI::App& run)> add_options;
+  std::function<std::shared_ptr<void>(Runtime& rt, const RunOptions& options,
+                                      const std::string& graph_file)>
+      attach;
+};
+
+/// Registers a RunExtension at static-initialisation time (before `tether` builds its CLI).
+struct RunExtensionRegistrar {
+  explicit RunExtensionRegistrar(RunExtension extension);
+};
+std::vector<RunExtension>& run_extensions();
 
 /// Thrown by fail(); `tether` exits with the code.
 struct ExitRequest {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tether/graph.hpp"
+#include "tether/packet.hpp"
 
 namespace tether {
 
@@ -48,7 +49,8 @@ struct NodeStats {
 struct EdgeStats {
   std::string from, to;  ///< "node.port"
   uint64_t delivered = 0, dropped = 0;
-  size_t max_depth = 0;
+  size_t max_depth = 0;  ///< deepest the queue got (end of run; 0 in Runtime::live_stats)
+  size_t depth = 0;      ///< messages queued now (Runtime::live_stats)
 };
 
 struct RunResult {
@@ -104,12 +106,29 @@ class Runtime {
       std::function<void(const std::string& node, const std::string& param, const ParamValue&)>;
   void set_param_listener(ParamListener listener);
 
+  /// Statistics of the run in progress, for tools that watch it (the live view): per node the
+  /// process() calls and times so far, per edge deliveries, drops and the depth now; `wall_s`
+  /// since the run started. Empty `nodes` when no run is going. Any thread.
+  RunResult live_stats() const;
+
+  /// Sees the messages nodes send, for tools beside the graph (the live view): called on the
+  /// sending node's thread with each packet of an output switched on by tap_output(), before
+  /// it goes downstream. It must return quickly and never block: keep the packet (a pointer
+  /// copy) and do the work on a thread of your own. Set it before run().
+  using OutputTap = std::function<void(int node, int output, const Packet& packet)>;
+  void set_output_tap(OutputTap tap);
+  /// Switches the tap on or off for output `output` of node `node` (indices into
+  /// graph().nodes and its spec's outputs); any thread, also while a run is going.
+  void tap_output(int node, int output, bool on);
+
  private:
   Graph& graph_;
   std::atomic<int> stop_requests_{0};
   mutable std::mutex session_mutex_;
   detail::RunSession* session_ = nullptr;  ///< the run in progress, under session_mutex_
   std::shared_ptr<ParamListener> listener_;
+  std::shared_ptr<const OutputTap> tap_;
+  std::vector<std::unique_ptr<std::atomic<bool>[]>> tapped_;  ///< per node, per output
 };
 
 /// Installs SIGINT/SIGTERM handlers that call request_stop on `rt` (nullptr to remove).

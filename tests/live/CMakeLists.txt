@@ -1,0 +1,15 @@
+# The live view (plugins/live, docs/live.md): its protocol pieces, the runtime hooks it uses,
+# and the running server driven by clients nobody here wrote (npm, tests/live/package.json,
+# installed by `npm ci` into <build>/live-npm on first use) and by headless Chromium.
+if(NOT TARGET tether_live)
+  return()
+endif()
+tether_add_test(live_protocol_unit_test SOURCES foxglove_protocol_test.cpp LIBRARIES tether_live)
+tether_add_test(live_runtime_hooks_test SOURCES runtime_hooks_test.cpp)
+add_dependencies(live_runtime_hooks_test tether_core_nodes)
+tether_add_test(live_protocol_test SOURCES live_protocol_test.cpp LABELS long)
+tether_add_test(live_page_test SOURCES live_page_test.cpp LABELS long)
+foreach(t live_protocol_test live_page_test)
+  add_dependencies(${t} tether_cli tether_synthetic_sources colour_person_detector tether_kalman_cv
+    tether_control tether_core_nodes)
+endforeach()
