@@ -10,3 +10,6 @@ tether_add_test(p2os_client_test SOURCES p2os_client_test.cpp
 tether_add_test(p2os_node_test SOURCES p2os_node_test.cpp LIBRARIES tether_p2os_device
   tether_p2os_protocol)
 add_dependencies(p2os_node_test tether_p2os)
+tether_add_test(p2os_probe_test SOURCES p2os_probe_test.cpp
+  LIBRARIES tether_p2os_device nlohmann_json::nlohmann_json)
+add_dependencies(p2os_probe_test tether_cli)
