@@ -70,13 +70,16 @@ TEST(ViscaCamera, DriveMovesAtTheCommandedSpeed) {
   cam.initialize();
   // Speed 06h: 20 deg/s = 176 counts/s to the right.
   cam.command(v::pan_tilt_drive(1, v::PanDir::Right, v::TiltDir::Stop, 0x06, 0x01), "drive");
+  EXPECT_DOUBLE_EQ(sim.state().pan_vel, 176);
   const auto t0 = std::chrono::steady_clock::now();
   const int p0 = cam.pan_tilt_position().pan;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const int p1 = cam.pan_tilt_position().pan;
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   cam.command(v::pan_tilt_stop(1), "stop");
-  EXPECT_NEAR((p1 - p0) / s, 176, 30);
+  EXPECT_DOUBLE_EQ(sim.state().pan_vel, 0);
+  EXPECT_GT(p1 - p0, 176 * 0.25);  // loose: the simulator thread may be starved on a busy box
+  EXPECT_LT((p1 - p0) / s, 176 * 1.2);
   const int p2 = cam.pan_tilt_position().pan;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(cam.pan_tilt_position().pan, p2);

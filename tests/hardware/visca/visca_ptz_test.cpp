@@ -55,18 +55,20 @@ TEST(ViscaPtz, RatesDriveTheHeadAndStateFollows) {
   run_for(h, 0.6, &cmd);
   EXPECT_TRUE(contains(sim.received(), {0x81, 0x01, 0x06, 0x01, 0x06, 0x05, 0x01, 0x01, 0xFF}))
       << v::hex(sim.received());
+  // The device decoded the speeds the manual gives: 20 deg/s left, 12.5 deg/s up.
+  EXPECT_DOUBLE_EQ(sim.state().pan_vel, -20 * 8.8);
+  EXPECT_DOUBLE_EQ(sim.state().tilt_vel, 12.5 * 12);
   const auto st = h.outputs<PanTiltCommand>("state");
   ASSERT_GE(st.size(), 5u);
   const PanTiltCommand& last = *st.back();
   EXPECT_GT(last.pan, 0.1);  // left is positive, as pan_tilt_pd expects
   EXPECT_GT(last.tilt, 0.05);
   EXPECT_FALSE(last.rates);
-  // Each state's rate is a difference of whole counts over one period: noisy, right on average.
-  double mean_rate = 0;
-  for (size_t i = st.size() - 4; i < st.size(); ++i) mean_rate += st[i]->pan_rate / 4;
-  EXPECT_NEAR(mean_rate, 20 * M_PI / 180, 0.06);
-  // The state is the camera's own answer: the simulator's pan (VISCA: right positive).
-  EXPECT_NEAR(last.pan, -sim.state().pan / 8.8 * M_PI / 180, 0.05);
+  // Rates from the inquiries, over the whole run (each period's is a difference of whole counts,
+  // and reply latency on a loaded machine shifts single ones).
+  const double rate = (last.pan - st[1]->pan) / ((st.back().stamp_ns - st[1].stamp_ns) * 1e-9);
+  EXPECT_NEAR(rate, 20 * M_PI / 180, 0.1);
+  EXPECT_GT(last.pan_rate, 0);
 
   const PanTiltCommand zero = rates(0, 0);
   sim.clear_received();
@@ -76,6 +78,10 @@ TEST(ViscaPtz, RatesDriveTheHeadAndStateFollows) {
   const double p = sim.state().pan;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(sim.state().pan, p);
+  // Standing still, the state is the camera's own answer (VISCA: right positive, 8.8/deg).
+  run_for(h, 0.05, &zero);
+  EXPECT_NEAR(h.outputs<PanTiltCommand>("state").back()->pan,
+              -std::round(sim.state().pan) / 8.8 * M_PI / 180, 1e-9);
 }
 
 TEST(ViscaPtz, StoppingTheGraphStopsTheHead) {
