@@ -13,3 +13,5 @@ add_dependencies(p2os_node_test tether_p2os)
 tether_add_test(p2os_probe_test SOURCES p2os_probe_test.cpp
   LIBRARIES tether_p2os_device nlohmann_json::nlohmann_json)
 add_dependencies(p2os_probe_test tether_cli)
+tether_add_test(p2os_graph_test SOURCES p2os_graph_test.cpp LIBRARIES tether_p2os_device)
+add_dependencies(p2os_graph_test tether_p2os)
