@@ -1,14 +1,13 @@
 // `tether hw probe p2os --device PATH [--baud B]`: the P2OS handshake, OPEN, one standard SIP,
 // CLOSE; prints the robot's name, pose and battery as one JSON line (exit 1: no answer). The
 // motors are never enabled.
-#include <tether/cli.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tether/cli.hpp>
 
 #include "tether/hw/probe_command.hpp"
 #include "tether/hw/serial_port.hpp"
@@ -51,7 +50,8 @@ int run_probe(const ProbeP2osArgs& a) {
     if (sips.empty())
       throw p::P2osError("robot " + robot + " on " + a.device +
                          " synchronised but sent no server information packet after OPEN; last "
-                         "reply " + client->last_reply());
+                         "reply " +
+                         client->last_reply());
     p::Odometry odo(*model);
     odo.update(sips.back().sip);
     out["connected"] = true;

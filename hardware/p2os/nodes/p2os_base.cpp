@@ -4,17 +4,16 @@
 // at least every 0.5 s. Safety: a command older than command_timeout_s, a graph that stops or
 // fails, and a device silent for reply_timeout_s all send zero velocity at once; stop() sends
 // CLOSE. The device paces the node in every run (a graph with hardware cannot be replayed).
-#include <tether/hw/serial_port.hpp>
-#include <tether/p2os/base_status.hpp>
-#include <tether/p2os/client.hpp>
-#include <tether/plugin.hpp>
-#include <tether/types.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <tether/hw/serial_port.hpp>
+#include <tether/p2os/base_status.hpp>
+#include <tether/p2os/client.hpp>
+#include <tether/plugin.hpp>
+#include <tether/types.hpp>
 
 namespace tether::p2os {
 
@@ -81,8 +80,8 @@ class P2osBase : public Node {
         throw std::invalid_argument(
             model_ == "auto"
                 ? "robot '" + id_.name + "' on " + device_ + " is a " + id_.robot_class + "/" +
-                      id_.subclass + ", whose conversion factors are not known (" +
-                      known_models() + "): set parameter 'model' to the closest"
+                      id_.subclass + ", whose conversion factors are not known (" + known_models() +
+                      "): set parameter 'model' to the closest"
                 : "parameter 'model': unknown model '" + model_ + "', known: " + known_models());
       odometry_.emplace(*m);
       client_->open();

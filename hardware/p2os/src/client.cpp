@@ -18,8 +18,8 @@ std::string describe(const std::vector<uint8_t>& d) {
   if (d.empty()) return "none";
   char b[160];
   if (auto s = parse_sip(d)) {
-    std::snprintf(b, sizeof b, "SIP 0x%02x xpos %u ypos %u thpos %d vel %d/%d battery %.1f V", s->type,
-                  s->xpos, s->ypos, s->thpos, s->lvel, s->rvel, s->battery_dv / 10.0);
+    std::snprintf(b, sizeof b, "SIP 0x%02x xpos %u ypos %u thpos %d vel %d/%d battery %.1f V",
+                  s->type, s->xpos, s->ypos, s->thpos, s->lvel, s->rvel, s->battery_dv / 10.0);
   } else if (auto id = parse_sync2(d)) {
     std::snprintf(b, sizeof b, "SYNC2 reply '%s' %s/%s", id->name.c_str(), id->robot_class.c_str(),
                   id->subclass.c_str());
@@ -67,11 +67,12 @@ RobotId Client::handshake(double reply_timeout_s, int tries) {
   while (step < 3) {
     if (attempts++ >= tries) {
       char b[256];
-      std::snprintf(b, sizeof b,
-                    "no answer to SYNC%d from %s at %d baud (%d tries, %.2f s each; last reply: %s); "
-                    "check the cable, that the robot is on, and the baud rate",
-                    step, port_.path().c_str(), port_.baud(), tries, reply_timeout_s,
-                    describe(last_reply_).c_str());
+      std::snprintf(
+          b, sizeof b,
+          "no answer to SYNC%d from %s at %d baud (%d tries, %.2f s each; last reply: %s); "
+          "check the cable, that the robot is on, and the baud rate",
+          step, port_.path().c_str(), port_.baud(), tries, reply_timeout_s,
+          describe(last_reply_).c_str());
       throw P2osError(b);
     }
     send(command(static_cast<uint8_t>(step)));

@@ -46,8 +46,7 @@ std::vector<uint8_t> command_int(uint8_t cmd, int value) {
 std::vector<uint8_t> command_string(uint8_t cmd, const std::string& text) {
   if (text.size() > kMaxByteCount - 5)
     throw std::invalid_argument("P2OS string argument of " + std::to_string(text.size()) +
-                                " characters is longer than " +
-                                std::to_string(kMaxByteCount - 5));
+                                " characters is longer than " + std::to_string(kMaxByteCount - 5));
   std::vector<uint8_t> d(text.size() + 3);
   d[0] = cmd;
   d[1] = kArgString;

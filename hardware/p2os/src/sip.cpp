@@ -10,9 +10,9 @@ namespace {
 
 // The factors of the Pioneer 2 and 3 DX family (ActivMedia/MobileRobots parameter files).
 const RobotModel kModels[] = {
-    {"p2dx", 0.001534, 0.840, 1.0, 0.0056},   {"p2de", 0.001534, 0.969, 1.0, 0.0056},
-    {"p2d8", 0.001534, 0.485, 1.0, 0.0056},   {"p2d8+", 0.001534, 0.485, 1.0, 0.0056},
-    {"p2df", 0.001534, 0.485, 1.0, 0.0060},   {"p3dx", 0.001534, 0.485, 1.0, 0.0056},
+    {"p2dx", 0.001534, 0.840, 1.0, 0.0056},    {"p2de", 0.001534, 0.969, 1.0, 0.0056},
+    {"p2d8", 0.001534, 0.485, 1.0, 0.0056},    {"p2d8+", 0.001534, 0.485, 1.0, 0.0056},
+    {"p2df", 0.001534, 0.485, 1.0, 0.0060},    {"p3dx", 0.001534, 0.485, 1.0, 0.0056},
     {"p3dx-sh", 0.001534, 1.000, 1.0, 0.0056},
 };
 
@@ -55,8 +55,9 @@ std::optional<StandardSip> parse_sip(const std::vector<uint8_t>& d, std::string*
     return std::nullopt;
   }
   if (d.size() < kMin) {
-    if (why) *why = "standard SIP of " + std::to_string(d.size()) + " data bytes, expected at least " +
-                    std::to_string(kMin);
+    if (why)
+      *why = "standard SIP of " + std::to_string(d.size()) + " data bytes, expected at least " +
+             std::to_string(kMin);
     return std::nullopt;
   }
   StandardSip s;

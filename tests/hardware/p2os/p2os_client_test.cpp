@@ -36,8 +36,8 @@ TEST(P2osClient, HandshakeSendsSync012AndReadsTheRobotsName) {
   EXPECT_EQ(id.name, "Ada");
   EXPECT_EQ(id.robot_class, "Pioneer");
   EXPECT_EQ(id.subclass, "p2dx");
-  EXPECT_EQ(dev.received(), (Bytes{0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00,    // SYNC0
-                                   0xFA, 0xFB, 0x03, 0x01, 0x00, 0x01,    // SYNC1
+  EXPECT_EQ(dev.received(), (Bytes{0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00,     // SYNC0
+                                   0xFA, 0xFB, 0x03, 0x01, 0x00, 0x01,     // SYNC1
                                    0xFA, 0xFB, 0x03, 0x02, 0x00, 0x02}));  // SYNC2
   EXPECT_EQ(dev.state(), P2osDevice::State::kReady);
 }
@@ -56,10 +56,10 @@ TEST(P2osClient, OpenEnableVelocityAndCloseReachTheRobot) {
   EXPECT_EQ(dev.state(), P2osDevice::State::kOpen);
   EXPECT_TRUE(dev.motors_enabled());
   EXPECT_EQ(dev.bad_packets(), 0);
-  const Bytes want = {0xFA, 0xFB, 0x03, 0x01, 0x00, 0x01,                    // OPEN
-                      0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00,                    // PULSE
-                      0xFA, 0xFB, 0x06, 0x04, 0x3B, 0x01, 0x00, 0x05, 0x3B,  // ENABLE 1
-                      0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x2C, 0x01, 0x37, 0x3C,  // VEL 300
+  const Bytes want = {0xFA, 0xFB, 0x03, 0x01, 0x00, 0x01,                     // OPEN
+                      0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00,                     // PULSE
+                      0xFA, 0xFB, 0x06, 0x04, 0x3B, 0x01, 0x00, 0x05, 0x3B,   // ENABLE 1
+                      0xFA, 0xFB, 0x06, 0x0B, 0x3B, 0x2C, 0x01, 0x37, 0x3C,   // VEL 300
                       0xFA, 0xFB, 0x06, 0x15, 0x1B, 0x14, 0x00, 0x29, 0x1B};  // RVEL -20
   EXPECT_EQ(dev.received(), want);
   EXPECT_NEAR(dev.v_set_mps(), 0.3, 1e-9);
@@ -157,4 +157,19 @@ TEST(P2osClient, DisconnectIsAnException) {
   poll_for(c, 0.2);
   dev.disconnect();
   EXPECT_THROW(poll_for(c, 0.5), tether::hw::SerialDisconnected);
+}
+
+TEST(P2osClient, SimulatedRobotTakesVel2WheelVelocities) {
+  // VEL2 (32): low byte the right wheel, high byte the left, signed, in 20 mm/s units.
+  P2osDevice dev;
+  auto port = tether::hw::SerialPort::open(dev.device_path(), 9600);
+  Client c(*port);
+  c.handshake(0.5);
+  c.open();
+  const auto vel2 = command_int(kVel2, (5 << 8) | 10);  // left 100 mm/s, right 200 mm/s
+  port->write(vel2.data(), vel2.size());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_NEAR(dev.v_set_mps(), 0.150, 1e-9);
+  EXPECT_NEAR(dev.w_set_radps(), (200 - 100) / 2.0 * 0.0056, 1e-9);
+  c.close();
 }

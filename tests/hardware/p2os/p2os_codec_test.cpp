@@ -74,10 +74,10 @@ Bytes sip_data(int xpos, int ypos, int th, int lvel, int rvel, int battery, bool
   d.push_back(static_cast<uint8_t>(battery));
   d.push_back(lstall ? 0x01 : 0x00);
   d.push_back(0x00);
-  put16(d, 0);      // control
+  put16(d, 0);       // control
   put16(d, 0x0001);  // flags: motors enabled
-  d.push_back(0);   // compass
-  d.push_back(0);   // sonar count
+  d.push_back(0);    // compass
+  d.push_back(0);    // sonar count
   for (int i = 0; i < 5; ++i) d.push_back(0);
   return d;
 }
@@ -94,8 +94,8 @@ std::vector<Bytes> read_all(PacketReader& r) {
 TEST(P2osSip, ParsesFieldsWithTheModelsFactors) {
   // Hand-written bytes: type 0x33, XPOS 1000 (e8 03), YPOS 0xfff0 (only its 15 ls-bits
   // count: 0x7ff0 = -16), THPOS 1024 (a quarter turn), L VEL 100, R VEL 300, 12.3 V, left stall.
-  const Bytes d = {0x33, 0xE8, 0x03, 0xF0, 0xFF, 0x00, 0x04, 0x64, 0x00, 0x2C, 0x01, 0x7B,
-                   0x01, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0, 0, 0, 0, 0};
+  const Bytes d = {0x33, 0xE8, 0x03, 0xF0, 0xFF, 0x00, 0x04, 0x64, 0x00, 0x2C, 0x01, 0x7B, 0x01,
+                   0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0,    0,    0,    0,    0};
   auto s = parse_sip(d);
   ASSERT_TRUE(s);
   EXPECT_EQ(s->xpos, 1000);
@@ -200,7 +200,7 @@ TEST(P2osReader, CorruptChecksumAndGarbageAreRejectedAndResynchronised) {
   Bytes bad = frame(sip_data(9, 9, 9, 9, 9, 99));
   bad.back() ^= 0x01;  // wrong checksum
   const Bytes good2 = frame(sip_data(6, 7, 8, 9, 10, 119));
-  Bytes stream = {0x00, 0x13, 0xFA, 0x42};          // noise, with a lone 0xFA
+  Bytes stream = {0x00, 0x13, 0xFA, 0x42};  // noise, with a lone 0xFA
   stream.insert(stream.end(), good1.begin(), good1.end());
   stream.insert(stream.end(), bad.begin(), bad.end());
   stream.insert(stream.end(), {0xFA, 0xFB, 0x01, 0x77});  // count below 3: framing error

@@ -8,13 +8,13 @@ namespace tether::testing {
 
 namespace {
 // Pioneer 2 DX parameters (manual / p2dx.p).
-constexpr double kDist = 0.840;     // mm per position unit
-constexpr double kAngle = 0.001534; // rad per heading unit (4096 per turn)
-constexpr double kVel = 1.0;        // mm/s per wheel velocity unit
-constexpr double kDiff = 0.0056;    // rad/s per (right - left)/2 mm/s
-constexpr double kVel2Divisor = 20; // VEL2 wheel units, mm/s
-constexpr double kTransAccel = 2000;                // mm/s^2
-constexpr double kRotAccel = 300 * M_PI / 180;      // rad/s^2
+constexpr double kDist = 0.840;                 // mm per position unit
+constexpr double kAngle = 0.001534;             // rad per heading unit (4096 per turn)
+constexpr double kVel = 1.0;                    // mm/s per wheel velocity unit
+constexpr double kDiff = 0.0056;                // rad/s per (right - left)/2 mm/s
+constexpr double kVel2Divisor = 20;             // VEL2 wheel units, mm/s
+constexpr double kTransAccel = 2000;            // mm/s^2
+constexpr double kRotAccel = 300 * M_PI / 180;  // rad/s^2
 constexpr double kWatchdogS = 2.0;
 constexpr double kSipPeriodS = 0.1;
 
@@ -205,15 +205,15 @@ void P2osDevice::send_sip() {
   put16(d, static_cast<int>(std::lround((v_ - w_ * half_track) / kVel)));
   put16(d, static_cast<int>(std::lround((v_ + w_ * half_track) / kVel)));
   d.push_back(static_cast<uint8_t>(battery_dv_));
-  d.push_back(0);  // stall and bumpers, left
-  d.push_back(0);  // right
-  put16(d, th);    // control: heading setpoint
-  put16(d, motors_ ? 1 : 0);  // flags
-  d.push_back(0);  // compass
-  d.push_back(0);  // sonar count
+  d.push_back(0);                              // stall and bumpers, left
+  d.push_back(0);                              // right
+  put16(d, th);                                // control: heading setpoint
+  put16(d, motors_ ? 1 : 0);                   // flags
+  d.push_back(0);                              // compass
+  d.push_back(0);                              // sonar count
   for (int k = 0; k < 5; ++k) d.push_back(0);  // grip, anport, analog, digin, digout
-  put16(d, battery_dv_ * 10);                   // battery x10
-  d.push_back(0);                               // charge state
+  put16(d, battery_dv_ * 10);                  // battery x10
+  d.push_back(0);                              // charge state
   std::vector<uint8_t> p = packet(d);
   if (corrupt_every_ > 0 && sip_count_ % corrupt_every_ == 0) p.back() ^= 0x5A;
   if (garbage_ && !mute_) {
@@ -230,31 +230,79 @@ void P2osDevice::send_sip() {
   ++sips_;
 }
 
-void P2osDevice::drop_every(int n) { std::lock_guard<std::mutex> l(state_mutex_); drop_every_ = n; }
-void P2osDevice::corrupt_every(int n) { std::lock_guard<std::mutex> l(state_mutex_); corrupt_every_ = n; }
-void P2osDevice::garbage(bool on) { std::lock_guard<std::mutex> l(state_mutex_); garbage_ = on; }
-void P2osDevice::mute(bool on) { std::lock_guard<std::mutex> l(state_mutex_); mute_ = on; }
+void P2osDevice::drop_every(int n) {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  drop_every_ = n;
+}
+void P2osDevice::corrupt_every(int n) {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  corrupt_every_ = n;
+}
+void P2osDevice::garbage(bool on) {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  garbage_ = on;
+}
+void P2osDevice::mute(bool on) {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  mute_ = on;
+}
 void P2osDevice::set_pose(double x, double y, double th) {
   std::lock_guard<std::mutex> l(state_mutex_);
   x_mm_ = x * 1000;
   y_mm_ = y * 1000;
   th_ = th;
 }
-void P2osDevice::set_battery_dv(int t) { std::lock_guard<std::mutex> l(state_mutex_); battery_dv_ = t; }
+void P2osDevice::set_battery_dv(int t) {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  battery_dv_ = t;
+}
 std::vector<P2osDevice::Received> P2osDevice::commands() const {
   std::lock_guard<std::mutex> l(state_mutex_);
   return log_;
 }
-P2osDevice::State P2osDevice::state() const { std::lock_guard<std::mutex> l(state_mutex_); return state_; }
-bool P2osDevice::motors_enabled() const { std::lock_guard<std::mutex> l(state_mutex_); return motors_; }
-int P2osDevice::closes() const { std::lock_guard<std::mutex> l(state_mutex_); return closes_; }
-int P2osDevice::watchdog_stops() const { std::lock_guard<std::mutex> l(state_mutex_); return watchdog_stops_; }
-int P2osDevice::sips_sent() const { std::lock_guard<std::mutex> l(state_mutex_); return sips_; }
-int P2osDevice::bad_packets() const { std::lock_guard<std::mutex> l(state_mutex_); return bad_; }
-double P2osDevice::x_m() const { std::lock_guard<std::mutex> l(state_mutex_); return x_mm_ / 1000; }
-double P2osDevice::y_m() const { std::lock_guard<std::mutex> l(state_mutex_); return y_mm_ / 1000; }
-double P2osDevice::theta_rad() const { std::lock_guard<std::mutex> l(state_mutex_); return th_; }
-double P2osDevice::v_set_mps() const { std::lock_guard<std::mutex> l(state_mutex_); return v_set_ / 1000; }
-double P2osDevice::w_set_radps() const { std::lock_guard<std::mutex> l(state_mutex_); return w_set_; }
+P2osDevice::State P2osDevice::state() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return state_;
+}
+bool P2osDevice::motors_enabled() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return motors_;
+}
+int P2osDevice::closes() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return closes_;
+}
+int P2osDevice::watchdog_stops() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return watchdog_stops_;
+}
+int P2osDevice::sips_sent() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return sips_;
+}
+int P2osDevice::bad_packets() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return bad_;
+}
+double P2osDevice::x_m() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return x_mm_ / 1000;
+}
+double P2osDevice::y_m() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return y_mm_ / 1000;
+}
+double P2osDevice::theta_rad() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return th_;
+}
+double P2osDevice::v_set_mps() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return v_set_ / 1000;
+}
+double P2osDevice::w_set_radps() const {
+  std::lock_guard<std::mutex> l(state_mutex_);
+  return w_set_;
+}
 
 }  // namespace tether::testing

@@ -31,10 +31,10 @@ class P2osDevice : public hw::DeviceSimulator {
   ~P2osDevice() override;
 
   // Faults (take effect from the next SIP).
-  void drop_every(int n);          ///< every n-th SIP is not sent (0: none)
-  void corrupt_every(int n);       ///< every n-th SIP goes out with a wrong checksum (0: none)
-  void garbage(bool on);           ///< noise (with stray 0xFA 0xFB headers) before every SIP
-  void mute(bool on);              ///< keeps reading and obeying, sends nothing
+  void drop_every(int n);     ///< every n-th SIP is not sent (0: none)
+  void corrupt_every(int n);  ///< every n-th SIP goes out with a wrong checksum (0: none)
+  void garbage(bool on);      ///< noise (with stray 0xFA 0xFB headers) before every SIP
+  void mute(bool on);         ///< keeps reading and obeying, sends nothing
   void set_pose(double x_m, double y_m, double theta_rad);
   void set_battery_dv(int tenths);
 
@@ -49,7 +49,7 @@ class P2osDevice : public hw::DeviceSimulator {
   double x_m() const;
   double y_m() const;
   double theta_rad() const;
-  double v_set_mps() const;    ///< the velocity commanded now
+  double v_set_mps() const;  ///< the velocity commanded now
   double w_set_radps() const;
 
   static int64_t now_ns();
@@ -75,9 +75,9 @@ class P2osDevice : public hw::DeviceSimulator {
   int drop_every_ = 0, corrupt_every_ = 0;
   bool garbage_ = false, mute_ = false;
   int battery_dv_ = 124;
-  double x_mm_ = 0, y_mm_ = 0, th_ = 0;      // true pose
-  double v_ = 0, w_ = 0;                     // true velocities, mm/s, rad/s
-  double v_set_ = 0, w_set_ = 0;             // commanded, mm/s, rad/s
+  double x_mm_ = 0, y_mm_ = 0, th_ = 0;  // true pose
+  double v_ = 0, w_ = 0;                 // true velocities, mm/s, rad/s
+  double v_set_ = 0, w_set_ = 0;         // commanded, mm/s, rad/s
   double since_packet_s_ = 0, since_sip_s_ = 0;
   uint32_t noise_ = 12345;
 };

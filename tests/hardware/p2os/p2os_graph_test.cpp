@@ -5,13 +5,12 @@
 
 #include <atomic>
 #include <chrono>
-#include <thread>
-
 #include <tether/graph.hpp>
 #include <tether/plugin.hpp>
 #include <tether/registry.hpp>
 #include <tether/runtime.hpp>
 #include <tether/types.hpp>
+#include <thread>
 
 #include "p2os_device.hpp"
 
@@ -62,21 +61,23 @@ void register_test_nodes() {
   if (done) return;
   done = true;
   PluginRegistry::global().load_default();
-  static const tether_plugin_record source{TETHER_PLUGIN_ABI, "p2os_test_command_source",
-                                           TETHER_VERSION, __FILE__,
-                                           []() -> void* { return static_cast<Node*>(new CommandSource()); }};
-  static const tether_plugin_record fuse{TETHER_PLUGIN_ABI, "p2os_test_odom_fuse", TETHER_VERSION,
-                                         __FILE__,
-                                         []() -> void* { return static_cast<Node*>(new OdomFuse()); }};
+  static const tether_plugin_record source{
+      TETHER_PLUGIN_ABI, "p2os_test_command_source", TETHER_VERSION, __FILE__,
+      []() -> void* { return static_cast<Node*>(new CommandSource()); }};
+  static const tether_plugin_record fuse{
+      TETHER_PLUGIN_ABI, "p2os_test_odom_fuse", TETHER_VERSION, __FILE__,
+      []() -> void* { return static_cast<Node*>(new OdomFuse()); }};
   PluginRegistry::global().add(&source);
   PluginRegistry::global().add(&fuse);
 }
 
 std::unique_ptr<Graph> graph(const std::string& device, bool with_fuse) {
   register_test_nodes();
-  std::string yaml = "nodes:\n"
-                     "  cmd: {plugin: p2os_test_command_source}\n"
-                     "  base: {plugin: p2os_base, params: {device: " + device + "}}\n";
+  std::string yaml =
+      "nodes:\n"
+      "  cmd: {plugin: p2os_test_command_source}\n"
+      "  base: {plugin: p2os_base, params: {device: " +
+      device + "}}\n";
   if (with_fuse) yaml += "  fuse: {plugin: p2os_test_odom_fuse}\n";
   yaml += "edges:\n  - cmd.command -> base.command\n";
   if (with_fuse) yaml += "  - base.odom -> fuse.odom\n";

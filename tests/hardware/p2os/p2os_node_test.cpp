@@ -7,9 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 #include <tether/testing.hpp>
 #include <tether/types.hpp>
+#include <thread>
 
 #include "p2os_device.hpp"
 #include "tether/p2os/base_status.hpp"
@@ -153,11 +153,11 @@ TEST(P2osBase, RobotThatStopsAnsweringIsStoppedAndReported) {
   const std::string e = h.error();
   EXPECT_NE(e.find("device '" + dev.device_path() + "' stopped answering"), std::string::npos) << e;
   EXPECT_NE(e.find("last reply"), std::string::npos) << e;
-  EXPECT_NE(e.find("SIP 0x33"), std::string::npos) << e;  // it was moving
+  EXPECT_NE(e.find("SIP 0x33"), std::string::npos) << e;        // it was moving
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the last bytes reach it
   const auto vel = of(dev.commands(), kVel);
-  const auto zero = std::find_if(vel.begin(), vel.end(),
-                                 [&](auto& r) { return r.t_ns > t_mute && r.arg == 0; });
+  const auto zero =
+      std::find_if(vel.begin(), vel.end(), [&](auto& r) { return r.t_ns > t_mute && r.arg == 0; });
   ASSERT_NE(zero, vel.end());
   EXPECT_LE((zero->t_ns - t_mute) / 1e9, 0.5 + 0.05);  // default reply_timeout_s
   std::printf("zero velocity %.3f s after the robot fell silent\n", (zero->t_ns - t_mute) / 1e9);

@@ -38,8 +38,8 @@ TEST(P2osProbe, PrintsTheRobotPoseAndBattery) {
   EXPECT_NEAR(j["theta_deg"].get<double>(), 0.7 * 180 / M_PI, 0.1);
   EXPECT_NEAR(j["battery_v"].get<double>(), 13.1, 1e-9);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_EQ(dev.closes(), 1);             // the session was closed
-  EXPECT_FALSE(dev.motors_enabled());     // and the motors never enabled
+  EXPECT_EQ(dev.closes(), 1);          // the session was closed
+  EXPECT_FALSE(dev.motors_enabled());  // and the motors never enabled
 }
 
 TEST(P2osProbe, RobotThatDoesNotAnswerIsNotConnected) {

@@ -15,11 +15,11 @@ namespace tether::p2os {
 
 /// Conversion factors of one robot model (its subclass in the SYNC2 reply).
 struct RobotModel {
-  std::string subclass;       ///< "p2dx", "p3dx-sh", ...
-  double angle_conv = 0;      ///< rad per THPOS unit
-  double dist_conv = 0;       ///< mm per XPOS/YPOS unit
-  double vel_conv = 0;        ///< mm/s per wheel velocity unit
-  double diff_conv = 0;       ///< rad/s = (right - left, mm/s) / 2 * diff_conv
+  std::string subclass;   ///< "p2dx", "p3dx-sh", ...
+  double angle_conv = 0;  ///< rad per THPOS unit
+  double dist_conv = 0;   ///< mm per XPOS/YPOS unit
+  double vel_conv = 0;    ///< mm/s per wheel velocity unit
+  double diff_conv = 0;   ///< rad/s = (right - left, mm/s) / 2 * diff_conv
 };
 
 /// The model of `subclass` (case-insensitive), null when unknown.
@@ -39,14 +39,14 @@ inline bool is_standard_sip(uint8_t type) { return type == 0x32 || type == 0x33;
 
 /// A standard SIP as sent, in platform units.
 struct StandardSip {
-  uint8_t type = 0;        ///< 0x32 motors stopped, 0x33 robot moving
-  uint16_t xpos = 0;       ///< 15 bits, wraps
-  uint16_t ypos = 0;       ///< 15 bits, wraps
-  int16_t thpos = 0;       ///< heading
+  uint8_t type = 0;   ///< 0x32 motors stopped, 0x33 robot moving
+  uint16_t xpos = 0;  ///< 15 bits, wraps
+  uint16_t ypos = 0;  ///< 15 bits, wraps
+  int16_t thpos = 0;  ///< heading
   int16_t lvel = 0, rvel = 0;
   uint8_t battery_dv = 0;  ///< tenths of volts
   bool left_stall = false, right_stall = false;
-  uint16_t flags = 0;      ///< bit 0: motors enabled
+  uint16_t flags = 0;  ///< bit 0: motors enabled
   bool moving() const { return type == 0x33; }
   bool motors_enabled() const { return flags & 1; }
 };
