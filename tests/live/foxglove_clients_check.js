@@ -65,6 +65,7 @@ async function main() {
   await sleep(1500);
   stalled.ws._socket.pause();  // stops reading: TCP fills, then the server's queue for it
   const n0 = rs.map((r) => r.n);
+  const stats0 = rs[0].stats;
   const t0 = Date.now();
   for (let t = 0; t < seconds; t++) {
     report.rss_mb.push(rssMb());
@@ -75,7 +76,10 @@ async function main() {
   report.rss_mb.push(rssMb());
   const st = rs[0].stats;
   report.clients_seen = st ? st.live.clients.length : -1;
-  report.frames_rate_hz = st ? st.nodes.find((n) => n.name === "frames").rate_hz : -1;
+  // The source's rate over the whole window, from its message counts.
+  const frames = (x) => x.nodes.find((n) => n.name === "frames");
+  report.frames_rate_hz = st && stats0
+    ? (frames(st).messages - frames(stats0).messages) / (st.wall_s - stats0.wall_s) : -1;
   const worst = st ? st.live.clients.reduce((a, c) => (c.dropped > a.dropped ? c : a)) : null;
   report.stalled = worst;
   report.total_dropped = st ? st.live.dropped : -1;

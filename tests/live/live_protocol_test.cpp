@@ -146,3 +146,42 @@ TEST_F(LiveProtocol, ManyClientsAStalledOneAndVanishingOnes) {
   EXPECT_LT(rss.back().get<double>() - rss[3].get<double>(), 20) << rss.dump();
   EXPECT_EQ(tether.stop(), 130) << tether.log();
 }
+
+// A token set with --live-token guards the page, the API and the WebSocket alike.
+TEST_F(LiveProtocol, TokenIsRequiredWhenSet) {
+  TetherProcess tether(kGraph + " --live 0 --live-token s3cret");
+  ASSERT_FALSE(tether.url().empty()) << tether.log();
+  EXPECT_NE(tether.url().find("?token=s3cret"), std::string::npos);
+  const std::string base = "http://127.0.0.1:" + std::to_string(tether.port()) + "/";
+  const json r = report_of(live_test::node("token_check.js", base + " s3cret"));
+  ASSERT_TRUE(r["errors"].empty()) << r.dump(2);
+  EXPECT_EQ(r["pageWithout"], 401);
+  EXPECT_EQ(r["pageWrong"], 401);
+  EXPECT_EQ(r["pageWith"], 200);
+  EXPECT_EQ(r["apiWithout"], 401);
+  EXPECT_EQ(r["wsWithout"], 401);
+  EXPECT_EQ(r["wsWrong"], 401);
+  EXPECT_EQ(r["wsWith"], "open tether");
+  EXPECT_EQ(r["wsNoProtocol"], 400);
+  EXPECT_EQ(tether.stop(), 130);
+}
+
+// Bad --live values are refused before anything runs; a port in use is an error naming it.
+TEST_F(LiveProtocol, BadAddressesAreClearErrors) {
+  const auto bad = tether_test::sh(std::string(TETHER_BINARY_DIR) + "/bin/tether run " + kGraph +
+                                   " --live 127.0.0.1:notaport");
+  EXPECT_EQ(WEXITSTATUS(bad.status), 2) << bad.out;
+  EXPECT_NE(bad.out.find("expected [ADDRESS:]PORT"), std::string::npos) << bad.out;
+  const auto host = tether_test::sh(std::string(TETHER_BINARY_DIR) + "/bin/tether run " + kGraph +
+                                    " --live robot.local:8765");
+  EXPECT_EQ(WEXITSTATUS(host.status), 1) << host.out;
+  EXPECT_NE(host.out.find("is not an IP address"), std::string::npos) << host.out;
+  TetherProcess first(kGraph + " --live 0");
+  ASSERT_FALSE(first.url().empty());
+  const auto taken = tether_test::sh(std::string(TETHER_BINARY_DIR) + "/bin/tether run " + kGraph +
+                                     " --live " + std::to_string(first.port()));
+  EXPECT_EQ(WEXITSTATUS(taken.status), 1) << taken.out;
+  EXPECT_NE(taken.out.find("cannot listen on 127.0.0.1:" + std::to_string(first.port())),
+            std::string::npos)
+      << taken.out;
+}

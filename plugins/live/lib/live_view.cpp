@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -242,13 +243,20 @@ struct LiveView::Impl {
     }
   }
 
-  json stats_json(std::map<std::string, uint64_t>& prev_messages, double& prev_wall,
+  /// Rates are over the last two seconds or so: one stats period alone is too few frames.
+  json stats_json(std::deque<std::pair<double, std::map<std::string, uint64_t>>>& history,
                   int64_t stamp_ns) {
     const RunResult r = rt.live_stats();
-    const double dt = r.wall_s - prev_wall;
+    std::map<std::string, uint64_t> now;
+    for (const auto& n : r.nodes) now[n.name] = n.messages;
+    if (!history.empty() && r.wall_s < history.back().first) history.clear();  // a new run
+    history.emplace_back(r.wall_s, now);
+    while (history.size() > 2 && history[1].first <= r.wall_s - 2.0) history.pop_front();
+    const double dt = r.wall_s - history.front().first;
+    auto& prev = history.front().second;
     json nodes = json::array();
     for (const auto& n : r.nodes) {
-      const uint64_t before = prev_messages[n.name];
+      const uint64_t before = prev.count(n.name) ? prev[n.name] : 0;
       json j = {{"name", n.name},         {"messages", n.messages},
                 {"rate_hz", dt > 0 ? (n.messages - before) / dt : 0.0},
                 {"mean_us", n.mean_us},   {"p50_us", n.p50_us},
@@ -258,9 +266,7 @@ struct LiveView::Impl {
         j["latency_p99_us"] = n.latency_p99_us;
       }
       nodes.push_back(std::move(j));
-      prev_messages[n.name] = n.messages;
     }
-    prev_wall = r.wall_s;
     json edges = json::array();
     for (const auto& e : r.edges)
       edges.push_back({{"from", e.from}, {"to", e.to}, {"delivered", e.delivered},
@@ -289,8 +295,7 @@ struct LiveView::Impl {
   }
 
   void encoder_loop() {
-    std::map<std::string, uint64_t> prev_messages;
-    double prev_wall = 0;
+    std::deque<std::pair<double, std::map<std::string, uint64_t>>> history;
     const auto stats_period = std::chrono::duration<double>(1.0 / opt.stats_hz);
     const auto time_period = std::chrono::milliseconds(100);
     auto next_stats = std::chrono::steady_clock::now();
@@ -311,7 +316,7 @@ struct LiveView::Impl {
       if (now >= next_stats) {
         next_stats = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(stats_period);
         const int64_t stamp = std::max<int64_t>(clock_ns(), 0);
-        const std::string text = stats_json(prev_messages, prev_wall, stamp).dump();
+        const std::string text = stats_json(history, stamp).dump();
         {
           std::lock_guard<std::mutex> lock(m);
           latest_stats = text;
