@@ -173,3 +173,21 @@ TEST(P2osClient, SimulatedRobotTakesVel2WheelVelocities) {
   EXPECT_NEAR(dev.w_set_radps(), (200 - 100) / 2.0 * 0.0056, 1e-9);
   c.close();
 }
+
+TEST(P2osClient, SimulatedRobotsWatchdogStopsItWithoutPackets) {
+  // A Pioneer stops on its own about 2 s after the last packet from its client.
+  P2osDevice dev;
+  auto port = tether::hw::SerialPort::open(dev.device_path(), 9600);
+  Client c(*port);
+  c.handshake(0.5);
+  c.open();
+  c.enable_motors(true);
+  c.set_velocity(200, 0);
+  poll_for(c, 1.5);
+  EXPECT_NEAR(dev.v_set_mps(), 0.2, 1e-9);
+  EXPECT_EQ(dev.watchdog_stops(), 0);
+  poll_for(c, 1.0);  // 2.5 s since the last packet
+  EXPECT_EQ(dev.v_set_mps(), 0);
+  EXPECT_EQ(dev.watchdog_stops(), 1);
+  c.close();
+}
