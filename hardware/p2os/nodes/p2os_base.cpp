@@ -95,22 +95,31 @@ class P2osBase : public Node {
   }
 
   void process(Context& ctx) override {
-    const int64_t t0 = now_ns();
-    next_tick_ns_ = std::max(next_tick_ns_ + kPeriodNs, t0);
-    std::vector<ReceivedSip> sips;
     try {
-      // Wait on the line until the next tick, taking the SIPs as they come.
-      for (;;) {
-        const int64_t left_ms = (next_tick_ns_ - now_ns()) / 1'000'000;
-        auto got = client_->poll(static_cast<int>(std::clamp<int64_t>(left_ms, 0, 20)));
-        sips.insert(sips.end(), got.begin(), got.end());
-        if (left_ms <= 0 || ctx.stopping()) break;
-      }
+      step(ctx);
     } catch (const hw::SerialDisconnected& e) {
       const std::string last = client_->last_reply();
       send_stop(false);
       throw std::runtime_error("device '" + device_ + "' disconnected (" + e.what() +
                                "); last reply " + last);
+    }
+  }
+
+  void stop() override { send_stop(true); }
+
+  const RobotId& robot() const { return id_; }
+
+ private:
+  void step(Context& ctx) {
+    const int64_t t0 = now_ns();
+    next_tick_ns_ = std::max(next_tick_ns_ + kPeriodNs, t0);
+    std::vector<ReceivedSip> sips;
+    // Wait on the line until the next tick, taking the SIPs as they come.
+    for (;;) {
+      const int64_t left_ms = (next_tick_ns_ - now_ns()) / 1'000'000;
+      auto got = client_->poll(static_cast<int>(std::clamp<int64_t>(left_ms, 0, 20)));
+      sips.insert(sips.end(), got.begin(), got.end());
+      if (left_ms <= 0 || ctx.stopping()) break;
     }
     for (const ReceivedSip& r : sips) publish(ctx, r);
 
@@ -133,11 +142,6 @@ class P2osBase : public Node {
     }
   }
 
-  void stop() override { send_stop(true); }
-
-  const RobotId& robot() const { return id_; }
-
- private:
   void publish(Context& ctx, const ReceivedSip& r) {
     odometry_->update(r.sip);
     ctx.set_stamp(r.t_ns);

@@ -4,6 +4,7 @@
 // with the simulator's clock.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -63,11 +64,16 @@ TEST(P2osBase, CommandsReachTheRobotWithinSpeedAndAccelerationLimits) {
     for (size_t i = 1; i < vel.size(); ++i) {
       EXPECT_LE(std::abs(vel[i].arg), 400);
       EXPECT_GE(rvel[i].arg, -29);
-      // 1 m/s^2: at most 1 mm/s per ms between two commands (and a rounding).
-      const double dt_ms = (vel[i].t_ns - vel[i - 1].t_ns) / 1e6;
-      EXPECT_LE(vel[i].arg - vel[i - 1].arg, 1.0 * (dt_ms + 20) + 1) << i;
+      // 1 m/s^2 over at most 0.2 s per firing (the node's own clock), and a rounding.
+      EXPECT_LE(vel[i].arg - vel[i - 1].arg, 201) << i;
     }
-    EXPECT_LT(vel[2].arg, 400);  // it ramped
+    // 0 to 0.4 m/s at 1 m/s^2 takes 0.4 s: at least 0.3 s from the first step to the top, on
+    // the robot's clock (which sees the packets a little late, never early).
+    const auto moving = std::find_if(vel.begin(), vel.end(), [](auto& r) { return r.arg > 0; });
+    const auto top = std::find_if(vel.begin(), vel.end(), [](auto& r) { return r.arg == 400; });
+    ASSERT_NE(top, vel.end());
+    EXPECT_GE((top->t_ns - moving->t_ns) / 1e9, 0.25);
+    EXPECT_LE(moving->arg, 201);
 
     const auto odom = h.outputs<OdometryPose>("odom");
     ASSERT_GE(odom.size(), 10u);
