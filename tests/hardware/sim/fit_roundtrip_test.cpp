@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <random>
 
@@ -65,6 +66,8 @@ TEST(SimFitRoundTrip, FitGainsRecoversTheSimulatedPlants) {
                               : name == "speed"  ? c.base.speed
                                                  : c.head.pan;
     SCOPED_TRACE(name);
+    std::cout << name << ": K " << ch["K"] << " tau " << ch["tau"] << " delay " << ch["delay"]
+              << " (sim " << truth.K << ", " << truth.tau << ", " << truth.delay << ")\n";
     EXPECT_NEAR(ch["K"].get<double>(), truth.K, 0.1 * truth.K);
     EXPECT_NEAR(ch["tau"].get<double>(), truth.tau, 0.1 * truth.tau);
     EXPECT_NEAR(ch["delay"].get<double>(), truth.delay, 0.1 * truth.delay);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <set>
 
 #include "renderer.hpp"
 #include "simulation.hpp"
@@ -198,4 +200,32 @@ TEST(SimRender, LightChangesTheColours) {
   const cv::Scalar day = cv::mean(sim.frame().image);
   EXPECT_GT(day[0] + day[1] + day[2], 1.3 * (warm[0] + warm[1] + warm[2]));
   EXPECT_GT(warm[2] / warm[0], 1.2 * day[2] / day[0]);  // interior light is redder
+}
+
+TEST(SimSkin, FacesDrawnFromTheSkinSamples) {
+  const std::string path = std::string(TETHER_SHARED_DATA) + "/skin/Skin_NonSkin.txt";
+  const SkinPalette p = SkinPalette::from_file(path);
+  EXPECT_EQ(p.size(), 50822u);  // the file's label-1 rows
+  const auto a = p.face(1), a2 = p.face(1), b = p.face(2);
+  ASSERT_EQ(a.size(), 8u);
+  EXPECT_EQ(a, a2);  // seeded
+  EXPECT_NE(a[0], b[0]);
+  // Every colour of a face is one of the file's skin samples (B G R, label 1).
+  std::ifstream in(path);
+  std::set<std::array<float, 3>> skin;
+  float bb, g, r, label;
+  while (in >> bb >> g >> r >> label)
+    if (label == 1) skin.insert({bb, g, r});
+  for (const Bgr& c : a) EXPECT_TRUE(skin.count(c)) << c[0] << " " << c[1] << " " << c[2];
+
+  const std::string bad = ::testing::TempDir() + "bad_skin.txt";
+  std::ofstream(bad) << "81\t89\t129\t1\n81\t89\tred\t1\n";
+  try {
+    SkinPalette::from_file(bad);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad + ":2: expected 'B G R label'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(SkinPalette::from_file("no/skin.txt"), std::runtime_error);
 }
