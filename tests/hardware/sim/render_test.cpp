@@ -1,6 +1,7 @@
 // Rendering geometry: where a known point lands in the image and at what depth, walls and the
 // floor at their distances, the stereo pair's disparity, and the target's true box and face.
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -228,4 +229,23 @@ TEST(SimSkin, FacesDrawnFromTheSkinSamples) {
         << e.what();
   }
   EXPECT_THROW(SkinPalette::from_file("no/skin.txt"), std::runtime_error);
+}
+
+TEST(SimRender, SameImageWhateverTheNumberOfThreads) {
+  const World w = load_world(std::string(TETHER_SOURCE_DIR) + "/graphs/sim/worlds/occlusion.yaml");
+  SimConfig c;
+  c.width = 320, c.height = 240, c.stereo = true;
+  Simulation sim(w, c);
+  for (int i = 0; i < 180; ++i) sim.step();  // 12 s: the crossing person is in view
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const SimFrame one = sim.frame();
+  cv::setNumThreads(4);
+  const SimFrame four = sim.frame();
+  cv::setNumThreads(threads);
+  EXPECT_EQ(cv::norm(one.image, four.image, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(one.right, four.right, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(one.depth, four.depth, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(one.ids, four.ids, cv::NORM_INF), 0);
+  EXPECT_TRUE(one.state.people[1].visible);
 }
