@@ -161,10 +161,18 @@ void NodeRunner::fire_source() {
   }
   ctx_.set_stamp(now_ns());
   Packet x;
+  bool connected = false, all_ended = true;
   for (size_t p = 0; p < inputs.size(); ++p) {
     if (!inputs[p]) continue;
+    connected = true;
     while (inputs[p]->pop(x)) latest_[p] = std::move(x);
+    all_ended = all_ended && inputs[p]->drained();
     ctx_.in_[p] = latest_[p];
+  }
+  // A driver whose command streams have all ended (their producers finished) is done too.
+  if (connected && all_ended) {
+    finish();
+    return;
   }
   run_process();
   if (ctx_.finished()) finish();

@@ -207,6 +207,28 @@ edges:
   }
 }
 
+TEST_P(BothSchedulers, ASourceWithLatestInputsEndsWhenAllItsInputsHaveEnded) {
+  // An endless plant (a driver) fed by a finite command stream ends with it.
+  auto g = make(R"(
+nodes:
+  count: {plugin: t_counter, params: {count: 5, rate_hz: 100}}
+  ctrl: {plugin: t_scale}
+  plant: {plugin: t_plant, params: {count: 1000000000, rate_hz: 1000}}
+  rec: {plugin: t_recorder}
+edges:
+  - count.value -> ctrl.in
+  - ctrl.out -> plant.u
+  - plant.value -> rec.value
+)");
+  RunResult r = run(*g, GetParam());
+  ASSERT_TRUE(r.ok) << r.error;
+  auto* plant = dynamic_cast<tt::Plant*>(g->node("plant"));
+  ASSERT_NE(plant, nullptr);
+  ASSERT_FALSE(plant->commands.empty());
+  EXPECT_LT(plant->commands.size(), 100000u);
+  EXPECT_EQ(stops(*g, "plant"), 1);
+}
+
 TEST_P(BothSchedulers, ANodeThatThrowsStopsTheRunAndEveryNodeIsStopped) {
   auto g = make(R"(
 nodes:
