@@ -16,6 +16,7 @@ target:
   trousers_rgb: [60, 50, 40]
   start: {x: 1.5, y: 0, heading_deg: 0}
   start_time: 2
+  accel: 0.8
   path:
     - {x: 18.8, y: 0, speed: 1.1}
     - {x: 18.8, y: 13.8, speed: 1.0}

@@ -16,6 +16,7 @@ target:
   trousers_rgb: [40, 45, 70]
   start: {x: 1.5, y: 0, heading_deg: 0}
   start_time: 2
+  accel: 0.8
   path:
     - {x: 20, y: 0, speed: 1.1}
     - {stop: 3}

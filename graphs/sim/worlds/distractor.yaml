@@ -15,6 +15,7 @@ target:
   trousers_rgb: [40, 45, 70]
   start: {x: 1.5, y: 0, heading_deg: 0}
   start_time: 2
+  accel: 0.8
   path:
     - {x: 50, y: 0, speed: 1.0}
 people:
@@ -23,6 +24,7 @@ people:
     trousers_rgb: [40, 45, 70]
     start: {x: 30, y: -1.0, heading_deg: 180}
     start_time: 0
+    accel: 0.8
     path:
       - {x: 14, y: -1.0, speed: 1.0}
       - {stop: 1.5, turn_deg: 180}

@@ -21,6 +21,7 @@ target:
   trousers_rgb: [50, 50, 55]
   start: {x: 1.5, y: 0, heading_deg: 0}
   start_time: 2
+  accel: 0.8
   path:
     - {x: 26, y: 0.5, speed: 1.1}
     - {stop: 2}

@@ -21,6 +21,7 @@ target:
   trousers_rgb: [40, 40, 50]
   start: {x: 1.5, y: 0, heading_deg: 0}
   start_time: 2
+  accel: 0.8
   path:
     - {x: 22, y: 0, speed: 1.0}
     - {x: 30, y: -0.3, speed: 1.0}
@@ -31,6 +32,7 @@ people:
     trousers_rgb: [90, 80, 60]
     start: {x: 10.7, y: 6, heading_deg: -90}
     start_time: 7
+    accel: 0.8
     path:
       - {x: 10.7, y: -6, speed: 1.2}
 robot: {x: 0, y: 0, heading_deg: 0}

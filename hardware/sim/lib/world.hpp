@@ -41,6 +41,7 @@ struct Person {
   double height = 1.75;           ///< m
   double start_x = 0, start_y = 0, start_heading = 0;
   double start_time = 0;          ///< s: stands at the start until then
+  double accel = 0;               ///< m/s^2 when starting, stopping, changing speed (0: at once)
   std::vector<PathStep> path;
   bool hair_back = false;         ///< hair covers the back of the head (else only its top)
 };

@@ -123,7 +123,7 @@ class Reader {
 
   Person person(const YAML::Node& n, const std::string& key, bool target) const {
     only_keys(n, key, {"name", "shirt_rgb", "trousers_rgb", "hair_rgb", "hair_back", "height",
-                       "start", "start_time", "path"});
+                       "start", "start_time", "accel", "path"});
     Person p;
     p.name = n["name"] ? n["name"].as<std::string>() : key;
     if (n["shirt_rgb"]) p.shirt = rgb(n["shirt_rgb"], key + ".shirt_rgb");
@@ -132,6 +132,7 @@ class Reader {
     if (n["hair_back"]) p.hair_back = boolean(n["hair_back"], key + ".hair_back");
     p.height = number_or(n, "height", key + ".", 1.75, 1.0, 2.2);
     p.start_time = number_or(n, "start_time", key + ".", 0, 0, 1e6);
+    p.accel = number_or(n, "accel", key + ".", 0, 0, 20);
     const YAML::Node s = n["start"];
     if (!s) fail(n, key + ".start", "missing: where the person stands first, {x, y, heading_deg}");
     only_keys(s, key + ".start", {"x", "y", "heading_deg"});

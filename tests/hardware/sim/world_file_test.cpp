@@ -121,3 +121,23 @@ TEST(SimWorldFile, ErrorsNameFileLineAndKey) {
               std::string::npos);
   }
 }
+
+TEST(SimWorldFile, AccelRampsTheSpeedUpFromAndDownToEachStop) {
+  World w = parse_world(
+      "walls: [[[0, -2], [20, -2]]]\n"
+      "target:\n  start: {x: 0, y: 0}\n  accel: 0.5\n"
+      "  path: [{x: 10, y: 0, speed: 1.0}, {stop: 1}]\n",
+      "w.yaml");
+  PersonMotion m(w.target);
+  // 2 s up to 1 m/s (1 m), 8 m cruising (8 s), 2 s down (1 m), then the 1 s stop.
+  EXPECT_NEAR(m.end_time(), 2 + 8 + 2 + 1, 1e-9);
+  EXPECT_NEAR(m.at(1).speed, 0.5, 1e-9);
+  EXPECT_NEAR(m.at(1).x, 0.25, 1e-9);
+  EXPECT_NEAR(m.at(2).x, 1.0, 1e-9);
+  EXPECT_NEAR(m.at(6).speed, 1.0, 1e-9);
+  EXPECT_NEAR(m.at(6).x, 5.0, 1e-9);
+  EXPECT_NEAR(m.at(11).speed, 0.5, 1e-9);
+  EXPECT_NEAR(m.at(11).x, 10 - 0.25, 1e-9);
+  EXPECT_NEAR(m.at(12.5).x, 10, 1e-9);
+  EXPECT_NEAR(m.at(12.5).speed, 0, 1e-9);
+}
