@@ -104,8 +104,8 @@ TEST(ControlDynamic, GainsAndLimitsAreDynamic) {
       {"pan_tilt_pd", {"kp_pan", "kd_pan", "kp_tilt", "kd_tilt", "max_pan_rate",
                        "max_tilt_rate", "max_pan_accel", "max_tilt_accel", "deadband_deg"}},
       {"base_rotation", {"kp", "ki", "max_angular", "max_angular_accel", "deadband_deg"}},
-      {"face_area_speed", {"kp", "ki", "max_linear", "max_reverse", "max_linear_accel",
-                           "deadband"}}};
+      {"face_area_speed", {"kp", "ki", "kd", "kd_filter", "max_linear", "max_reverse",
+                           "max_linear_accel", "deadband"}}};
   for (const auto& [plugin, names] : dynamic) {
     auto h = Harness::node(plugin);
     for (const auto& p : h.params()) {

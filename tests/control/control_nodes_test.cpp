@@ -182,6 +182,29 @@ TEST(FaceAreaSpeed, DrivesTowardASmallFaceAndNeverReverses) {
   for (const auto& v : r.sent) EXPECT_DOUBLE_EQ(v.linear, 0);
 }
 
+TEST(FaceAreaSpeed, DerivativeAddsThePersonsRelativeSpeed) {
+  // The face shrinks as the person walks away at 0.5 m/s from 1.5 m (area ~ 1/d^2): the error
+  // sqrt(ref/area) - 1 = d/1.5 - 1 grows at 0.5/1.5 per second, so kd = 1.5 adds 0.5 m/s once
+  // the low-pass has settled; without kd the same error gives kp*e only.
+  TargetScript script;
+  for (int i = 0; i < 50; ++i) {
+    auto t = target_at(320, 96);
+    const double d = 1.5 + 0.5 * i * 0.04;
+    t.area = 900 * (1.5 / d) * (1.5 / d);
+    script.push_back({i * 40 * kMs, t});
+  }
+  const std::map<std::string, std::string> base = {
+      {"ref_area", "900"}, {"kp", "0"}, {"ki", "0"}, {"max_linear", "5"},
+      {"max_linear_accel", "100"}, {"deadband", "0"}, {"kd_filter", "0.1"}};
+  auto with_kd = base;
+  with_kd["kd"] = "1.5";
+  auto r0 = speed(script, base), r1 = speed(script, with_kd);
+  ASSERT_TRUE(r0.ok && r1.ok) << r0.error << r1.error;
+  EXPECT_DOUBLE_EQ(r0.sent.back().linear, 0);
+  EXPECT_NEAR(r1.sent.back().linear, 0.5, 0.01);
+  EXPECT_DOUBLE_EQ(r1.sent.front().linear, 0);  // no derivative from a single sample
+}
+
 TEST(FaceAreaSpeed, TakesTheFirstAreaAsReferenceAndLimitsSpeed) {
   TargetScript script;
   auto near_face = target_at(320, 96);

@@ -23,6 +23,14 @@ class FaceAreaSpeed : public Node {
     s.param("kp", &kp_, 0.5, "proportional gain, (m/s) per unit error").on_change(retune);
     s.param("ki", &ki_, 0.05, "integral gain, (m/s) per unit error and second")
         .on_change(retune);
+    s.param("kd", &kd_, 0.0,
+            "derivative gain on the error, (m/s) per unit error per second: with kd about the "
+            "following distance in m, it adds the person's speed relative to the robot")
+        .min(0)
+        .dynamic();
+    s.param("kd_filter", &kd_filter_, 0.2, "time constant of the derivative's low-pass, s")
+        .range(0, 10)
+        .dynamic();
     s.param("gains_file", &gains_file_, "", "gains YAML: its 'speed' section overrides kp/ki "
                                             "(a later run-time change applies on top)");
     s.param("ref_area", &ref_, 0.0, "face area to hold, px; 0: the first area seen").min(0);
@@ -66,10 +74,17 @@ class FaceAreaSpeed : public Node {
     if (t->present && t->area > 0) {
       if (ref_ <= 0) ref_ = t->area;
       double e = distance_error_ ? std::sqrt(ref_ / t->area) - 1 : (ref_ - t->area) / ref_;
+      // The derivative, low-passed (the area is noisy), before the deadband cuts small errors.
+      if (has_prev_) {
+        const double de = (e - prev_e_) / T;
+        derivative_ += (de - derivative_) * (T / (T + kd_filter_));
+      }
+      prev_e_ = e, has_prev_ = true;
       if (std::abs(e) < deadband_) e = 0;
-      u = pi_.update(e, T);
+      u = pi_.update(e, T) + kd_ * derivative_;
     } else {
       pi_.reset();  // lost: stop (within the deceleration limit), no stale integral
+      has_prev_ = false, derivative_ = 0;
     }
     VelocityCommand c;
     c.linear = limiter_.apply(u, T);
@@ -92,6 +107,8 @@ class FaceAreaSpeed : public Node {
   std::string gains_file_, error_;
   std::optional<GainsFile::Pi> file_gains_;  ///< read (and checked) when declared
   double ref_ = 0, deadband_ = 0, default_T_ = 1.0 / 30;
+  double kd_ = 0, kd_filter_ = 0.2, prev_e_ = 0, derivative_ = 0;
+  bool has_prev_ = false;
   bool distance_error_ = true;
   StampClock clock_;
 };
