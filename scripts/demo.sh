@@ -1,19 +1,25 @@
 #!/usr/bin/env bash
-# `make demo`: runs the default following graph on generated frames and says what it produced.
+# `make demo`: the colour follower closed loop in the simulated corridor (graphs/sim/
+# corridor_colour.yaml): no hardware and nothing outside the repository. Prints the run's
+# summary and where its video and plot are. DEMO_GRAPH picks another scenario.
 set -euo pipefail
 build=${1:-build}
 cd "$(dirname "$0")/.."
-mkdir -p output/demo
-"$build/bin/tether" run graphs/demo.yaml --stats --trace output/demo/trace.json
-python3 - <<'PY'
-import csv, math, os
-rows = list(csv.DictReader(open("output/demo/targets.csv")))
-present = [r for r in rows if r.get("present") in ("1", "true", "True")]
+graph=${DEMO_GRAPH:-graphs/sim/corridor_colour.yaml}
+name=$(basename "$graph" .yaml)
+mkdir -p output/sim
+summary=$("$build/bin/tether" run "$graph" --deterministic | tail -n 1)
+python3 - "$summary" "$name" <<'PY'
+import json, os, sys
+s = json.loads(sys.argv[1])
+name = sys.argv[2]
 print()
-print(f"demo: tracked the generated person in {len(present)} of {len(rows)} frames")
-for f in ["overlay.avi", "targets.csv", "pan_tilt_commands.csv", "base_commands.csv", "trace.json"]:
-    p = os.path.join("output/demo", f)
-    if os.path.exists(p):
-        print(f"  {p:36s} {os.path.getsize(p):>10d} bytes")
-print("open output/demo/overlay.avi to watch it; output/demo/trace.json in Perfetto")
+print(f"demo: {s['follower']} follower in the {s['scenario']} scenario: {s['ended']}")
+print(f"  followed the person {s['followed_m']:.1f} m; distance error mean {s['distance_error_mean_m']:.2f} m,"
+      f" max {s['distance_error_max_m']:.2f} m")
+print(f"  {s['frames']} frames at {s['realtime_factor']:.1f}x real time")
+for f in [f"output/sim/{name}.avi", f"output/sim/{name}.png"]:
+    if os.path.exists(f):
+        print(f"  {f:36s} {os.path.getsize(f):>10d} bytes")
+print("summary:", json.dumps(s))
 PY

@@ -43,7 +43,9 @@ class SimScore : public Node {
     s.param("box_margin", &box_margin_, 0.1,
             "the target's centre may lie this fraction of the box size outside the true box")
         .range(0, 2);
-    s.param("plot", &plot_, std::string(), "top-down PNG of both paths ('' for none)");
+    s.param("plot", &plot_, std::string(),
+            "top-down PNG of both paths ('' for none); the distance over time goes beside it "
+            "as NAME_distance.png");
     s.param("summary", &summary_path_, std::string(), "also write the JSON summary here");
     s.param("world", &world_, std::string(), "world file whose walls the plot draws");
     s.param("progress_s", &progress_s_, 10.0, "log progress every this many sim seconds (0: never)")
@@ -131,6 +133,12 @@ class SimScore : public Node {
                           scenario_ + " / " + follower_name_ + ": followed " +
                               std::to_string(static_cast<int>(s.followed_m)) + " m, " + s.ended);
         j["plot"] = plot_;
+        std::string dist = plot_;
+        const auto dot = dist.rfind('.');
+        dist = (dot == std::string::npos ? dist : dist.substr(0, dot)) + "_distance.png";
+        save_distance_png(dist, score_.frames(), cfg_.distance_m,
+                          scenario_ + " / " + follower_name_ + ": distance to the person");
+        j["distance_plot"] = dist;
       } catch (const std::exception& e) {
         spdlog::error("sim_score: {}", e.what());
       }

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "plot.hpp"
+
 namespace tether::sim {
 
 void save_top_down_png(const std::string& path, const std::vector<ScoreFrame>& frames,
@@ -68,6 +70,29 @@ void save_top_down_png(const std::string& path, const std::vector<ScoreFrame>& f
   if (summary.lost_at_s) legend("lost", lost);
   legend("1 m grid", cv::Scalar(215, 215, 215));
   if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write the plot '" + path + "'");
+}
+
+void save_distance_png(const std::string& path, const std::vector<ScoreFrame>& frames,
+                       double follow_distance_m, const std::string& title) {
+  plot::Figure f;
+  f.title = title;
+  f.xlabel = "sim time, s";
+  f.ylabel = "robot to person, m";
+  plot::Series tracked{"tracked", {}, {}, false}, untracked{"not tracked", {}, {}, true},
+      walked{"person's speed, m/s", {}, {}, false};
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const auto& s = frames[i];
+    double d = std::hypot(s.person_x - s.robot_x, s.person_y - s.robot_y);
+    (s.tracked ? tracked : untracked).x.push_back(s.t_s);
+    (s.tracked ? tracked : untracked).y.push_back(d);
+    if (i > 0 && s.t_s > frames[i - 1].t_s) {
+      walked.x.push_back(s.t_s);
+      walked.y.push_back((s.walked_m - frames[i - 1].walked_m) / (s.t_s - frames[i - 1].t_s));
+    }
+  }
+  f.series = {tracked, untracked, walked};
+  f.hlines = {follow_distance_m};
+  plot::save_png(f, path);
 }
 
 }  // namespace tether::sim

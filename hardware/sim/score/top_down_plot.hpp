@@ -19,4 +19,9 @@ void save_top_down_png(const std::string& path, const std::vector<ScoreFrame>& f
                        const std::vector<WallLine>& walls, const ScoreSummary& summary,
                        const std::string& title);
 
+/// Distance from the robot to the person over time (tracked frames as a line, the others as
+/// points), with the following distance dashed.
+void save_distance_png(const std::string& path, const std::vector<ScoreFrame>& frames,
+                       double follow_distance_m, const std::string& title);
+
 }  // namespace tether::sim

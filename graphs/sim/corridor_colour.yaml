@@ -1,0 +1,24 @@
+# A 62 m corridor walk with two stops: paper 1's test, following 50 m or more without a loss.
+# The colour follower (followers/colour.yaml) closed loop in the simulated world
+# worlds/corridor.yaml. The sim node stands in for the camera, the pan/tilt head (visca_ptz) and
+# the base (p2os_base) and takes their commands back.
+#
+#   tether run graphs/sim/corridor_colour.yaml --deterministic
+#
+# The last stdout line is the JSON summary (sim_score); output/sim/corridor_colour.avi is the camera
+# view with the track drawn, output/sim/corridor_colour.png the top-down paths and
+# output/sim/corridor_colour_distance.png the distance over time.
+description: simulated corridor -> colour follower -> head and base commands back to the sim
+include: [followers/colour.yaml]
+nodes:
+  sim:
+    plugin: sim_world
+    params: {world: graphs/sim/worlds/corridor.yaml, width: 640, height: 480, fps: 15, seed: 1,
+             camera_height: 1.4, max_speed: 1.6}
+  score:
+    plugin: sim_score
+    params: {follower: colour, distance: 1.5, world: graphs/sim/worlds/corridor.yaml,
+             plot: output/sim/corridor_colour.png}
+  video:
+    plugin: overlay_video_writer
+    params: {path: output/sim/corridor_colour.avi, fps: 15}

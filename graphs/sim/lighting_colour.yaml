@@ -1,0 +1,24 @@
+# Light changes from interior to daylight during the walk: the colour models must adapt.
+# The colour follower (followers/colour.yaml) closed loop in the simulated world
+# worlds/lighting.yaml. The sim node stands in for the camera, the pan/tilt head (visca_ptz) and
+# the base (p2os_base) and takes their commands back.
+#
+#   tether run graphs/sim/lighting_colour.yaml --deterministic
+#
+# The last stdout line is the JSON summary (sim_score); output/sim/lighting_colour.avi is the camera
+# view with the track drawn, output/sim/lighting_colour.png the top-down paths and
+# output/sim/lighting_colour_distance.png the distance over time.
+description: simulated lighting -> colour follower -> head and base commands back to the sim
+include: [followers/colour.yaml]
+nodes:
+  sim:
+    plugin: sim_world
+    params: {world: graphs/sim/worlds/lighting.yaml, width: 640, height: 480, fps: 15, seed: 1,
+             camera_height: 1.4, max_speed: 1.6}
+  score:
+    plugin: sim_score
+    params: {follower: colour, distance: 1.5, world: graphs/sim/worlds/lighting.yaml,
+             plot: output/sim/lighting_colour.png}
+  video:
+    plugin: overlay_video_writer
+    params: {path: output/sim/lighting_colour.avi, fps: 15}
