@@ -1,11 +1,13 @@
 // Rendering speed of the simulator (docs/sim.md): one 640x480 colour view, a stereo pair with
 // true depth, and a whole sim step, on one thread (cv::setNumThreads(1)) and on all.
 //   build/bin/bench_sim_render [--world FILE] [--dump PREFIX] [benchmark flags]
-// --dump writes PREFIX_left.png, PREFIX_right.png and PREFIX_depth.png of the view at 5 s.
+// --dump writes PREFIX_left.png, PREFIX_right.png and PREFIX_depth.png of the view at 5 s;
+// --frames N renders N mono frames on one thread and exits (for valgrind --tool=callgrind).
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -68,10 +70,11 @@ BENCHMARK(BM_SimFrame)->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond
 
 int main(int argc, char** argv) {
   std::string dump;
-  int n = 1;
+  int n = 1, frames = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--world") && i + 1 < argc) g_world = argv[++i];
     else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) dump = argv[++i];
+    else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else argv[n++] = argv[i];
   }
   argc = n;
@@ -83,6 +86,15 @@ int main(int argc, char** argv) {
     cv::Mat d8;
     f.depth.convertTo(d8, CV_8U, 255.0 / 30);
     cv::imwrite(dump + "_depth.png", d8);
+    return 0;
+  }
+  if (frames > 0) {  // a fixed amount of work on one thread (for instruction counts)
+    cv::setNumThreads(1);
+    auto sim = make(false);
+    for (int i = 0; i < frames; ++i) {
+      sim.step();
+      benchmark::DoNotOptimize(sim.frame());
+    }
     return 0;
   }
   benchmark::Initialize(&argc, argv);

@@ -10,7 +10,10 @@ namespace tether::sim {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kFalloff = 0.012f;  // light falls off mildly with distance: 1 / (1 + k t)
+constexpr float kFalloff = 0.012f;
+constexpr int kNoiseRows = 67, kNoisePad = 256;  // camera noise table: rows, spare columns
+constexpr double kNoiseStd = 73.6116;              // of uniform integers -127..127
+constexpr float kInvPow2[8] = {1.f, 0.5f, 0.25f, 0.125f, 0.0625f, 0.03125f, 0.015625f, 0.0078125f};  // light falls off mildly with distance: 1 / (1 + k t)
 
 // White balance fixed at 5000 K: warmer light looks yellow, daylight blue (Helland's fit of
 // the Planckian locus in RGB).
@@ -146,6 +149,11 @@ Renderer::Renderer(const World& w, const Intrinsics& k, std::vector<std::vector<
       s += len * wall_.texels_per_m;
     }
   }
+  // Uniform integers in [-127, 127] (std 73.6), from a fixed hash: the same table every run.
+  noise_stride_ = 3 * k.width + kNoisePad;
+  noise_.resize(static_cast<size_t>(kNoiseRows) * noise_stride_);
+  for (size_t i = 0; i < noise_.size(); ++i)
+    noise_[i] = static_cast<int8_t>(static_cast<int>(mix(i + 0x9E3779B97F4A7C15ULL) % 255) - 127);
   xc_.resize(k.width);
   yc_.resize(k.height);
   for (int u = 0; u < k.width; ++u) xc_[u] = static_cast<float>((u - k.cx) / k.fx);
@@ -277,10 +285,14 @@ void Renderer::render(const CameraPose& cam, const std::vector<ScenePerson>& peo
   const float ceil_rgb[3] = {float(w_.textures.ceiling[2]), float(w_.textures.ceiling[1]),
                              float(w_.textures.ceiling[0])};
   const float wall_k = float(wall_.texels_per_m), floor_k = float(floor_.texels_per_m);
-  const float noise_scale = float(opt.noise / 0.288675);
+  // Camera noise: rows of the seeded table, at a place of it drawn per frame.
+  const float noise_scale = float(opt.noise / kNoiseStd);
+  const uint64_t nh = mix(opt.noise_seed + 0x632BE59BD9B4E019ULL);
+  const int noise_v = static_cast<int>(nh % kNoiseRows), noise_u = static_cast<int>((nh >> 32) % kNoisePad);
   const int wall_levels = static_cast<int>(wall_.levels.size()),
             floor_levels = static_cast<int>(floor_.levels.size());
   const float fx = float(k_.fx);
+  const float wall_k2 = wall_k * wall_k / (fx * fx);
 
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& rows) {
     std::vector<const Solid*> active;
@@ -297,8 +309,16 @@ void Renderer::render(const CameraPose& cam, const std::vector<ScenePerson>& peo
       if (rv[2] < -1e-6f) t_plane = -o[2] / rv[2], floor_row = true;
       else if (rv[2] > 1e-6f) t_plane = (ceil_z - o[2]) / rv[2];
       active.clear();
+      int ax0 = W, ax1 = -1;  // the columns any of them covers in this row
       for (const Solid& so : solids)
-        if (v >= so.rect.y0 && v <= so.rect.y1) active.push_back(&so);
+        if (v >= so.rect.y0 && v <= so.rect.y1) {
+          active.push_back(&so);
+          ax0 = std::min(ax0, so.rect.x0), ax1 = std::max(ax1, so.rect.x1);
+        }
+      const int8_t* noise_row =
+          noise_scale > 0 ? noise_.data() + ((v + noise_v) % kNoiseRows) * noise_stride_ + noise_u
+                          : nullptr;
+      float hn[3] = {0, 0, 0}, hd[3] = {0, 0, 0};  // normal and direction of a solid's hit
       for (int u = 0; u < W; ++u) {
         const float xc = xc_[u];
         const float dx = rv[0] + xc * r[0], dy = rv[1] + xc * r[1];
@@ -319,8 +339,9 @@ void Renderer::render(const CameraPose& cam, const std::vector<ScenePerson>& peo
         if (seg >= 0) kind = 3;
         if (t == kInf) kind = 0;
         const Solid* hit = nullptr;
-        float hn[3] = {0, 0, 0}, hd[3] = {0, 0, 0};
-        for (const Solid* so : active) {
+        const bool near_solid = u >= ax0 && u <= ax1;
+        for (size_t i = 0; near_solid && i < active.size(); ++i) {
+          const Solid* so = active[i];
           if (u < so->rect.x0 || u > so->rect.x1) continue;
           const float* mr = so->mrow.data() + 3 * v;
           const float d[3] = {mr[0] + xc * so->mr[0], mr[1] + xc * so->mr[1], mr[2] + xc * so->mr[2]};
@@ -381,7 +402,7 @@ void Renderer::render(const CameraPose& cam, const std::vector<ScenePerson>& peo
             const int ip = static_cast<int>(tpp);
             const int lvl = std::min(floor_levels - 1, ip > 0 ? 31 - __builtin_clz(ip) : 0);
             const cv::Mat& tex = floor_.levels[lvl];
-            const float kk = floor_k / float(1 << lvl);
+            const float kk = floor_k * kInvPow2[lvl];
             const int tu = ifloor(x * kk) & (tex.cols - 1);
             const int tv = ifloor(y * kk) & (tex.rows - 1);
             const uchar* p = tex.ptr<uchar>(tv) + 3 * tu;
@@ -394,15 +415,16 @@ void Renderer::render(const CameraPose& cam, const std::vector<ScenePerson>& peo
         } else if (kind == 3) {
           const Segment& g = segs_[seg];
           const float z = o[2] + t * rv[2];
-          // Footprint of the pixel on the wall, longer at grazing angles (geometric mean).
-          const float dh = std::sqrt(dx * dx + dy * dy);
-          const float cosi = std::max(0.05f, std::abs(dx * g.ey - dy * g.ex) / (dh * g.len));
-          const float tpp = t * wall_k / (fx * std::sqrt(cosi));
-          const int ip = static_cast<int>(tpp);
-          const int lvl = std::min(wall_levels - 1, ip > 0 ? 31 - __builtin_clz(ip) : 0);
+          // Footprint of the pixel on the wall, longer at grazing angles (geometric mean of
+          // the two axes): level = log2(t k / (fx sqrt(cos i))), from its 4th power.
+          const float cross = dx * g.ey - dy * g.ex;
+          const float cos2 = std::max(0.0025f, cross * cross / ((dx * dx + dy * dy) * g.len * g.len));
+          const float a = t * t * wall_k2;
+          const int ip = static_cast<int>(std::min(1e9f, a * a / cos2));
+          const int lvl = std::min(wall_levels - 1, ip > 0 ? (31 - __builtin_clz(ip)) / 4 : 0);
           const cv::Mat& tex = wall_.levels[lvl];
-          const float kk = wall_k / float(1 << lvl);
-          const int tu = static_cast<int>((g.s0 + ws * g.s_len) / float(1 << lvl)) & (tex.cols - 1);
+          const float kk = wall_k * kInvPow2[lvl];
+          const int tu = static_cast<int>((g.s0 + ws * g.s_len) * kInvPow2[lvl]) & (tex.cols - 1);
           const int tv = std::clamp(static_cast<int>((ceil_z - z) * kk), 0, tex.rows - 1);
           const uchar* p = tex.ptr<uchar>(tv) + 3 * tu;
           col[0] = p[0], col[1] = p[1], col[2] = p[2];
@@ -439,11 +461,9 @@ void Renderer::render(const CameraPose& cam, const std::vector<ScenePerson>& peo
           }
         }
         const float light_f = kind == 0 ? 1.f : shade / (1 + kFalloff * t);
-        uint64_t hsh = 0;
-        if (noise_scale > 0) hsh = mix(opt.noise_seed ^ (static_cast<uint64_t>(v) * W + u) * 0x9E3779B97F4A7C15ULL);
         for (int c = 0; c < 3; ++c) {
           float val = col[c] * light_f * gain[c];
-          if (noise_scale > 0) val += noise_scale * (float((hsh >> (16 * c)) & 0xFFFF) * (1.f / 65535) - 0.5f);
+          if (noise_row) val += noise_scale * float(noise_row[3 * u + c]);
           out[3 * u + c] = cv::saturate_cast<uchar>(val);
         }
         if (dep) dep[u] = kind == 0 ? 0.f : t;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <cstdint>
 #include <vector>
 
 #include "person_motion.hpp"
@@ -77,6 +78,8 @@ class Renderer {
   std::vector<Segment> segs_;
   MipTexture wall_, floor_;
   std::vector<float> xc_, yc_;  ///< per column / per row camera ray (z = 1)
+  std::vector<int8_t> noise_;   ///< camera noise table (kNoiseRows rows of noise_stride_)
+  int noise_stride_ = 0;
 };
 
 }  // namespace tether::sim

@@ -55,17 +55,6 @@ View render(const World& w, const Intrinsics& k, const CameraPose& cam) {
   return v;
 }
 
-// Centroid of the cube's pixels (the only green thing in the room).
-cv::Point2d centroid_green(const cv::Mat& bgr) {
-  double su = 0, sv = 0, n = 0;
-  for (int v = 0; v < bgr.rows; ++v)
-    for (int u = 0; u < bgr.cols; ++u) {
-      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
-      if (p[1] > 2 * p[2] && p[1] > 2 * p[0]) su += u, sv += v, ++n;
-    }
-  return n > 0 ? cv::Point2d(su / n, sv / n) : cv::Point2d(-1, -1);
-}
-
 }  // namespace
 
 TEST(SimRender, WallAndFloorDepthsStraightAhead) {
@@ -79,7 +68,9 @@ TEST(SimRender, WallAndFloorDepthsStraightAhead) {
   // A floor pixel in row v: z = height * fy / (v - cy).
   for (int row : {200, 239}) {
     const double z = cam.z * k.fy / (row - k.cy);
-    if (z < 8) EXPECT_NEAR(v.depth.at<float>(row, 160), z, 1e-4 * z) << row;
+    if (z < 8) {
+      EXPECT_NEAR(v.depth.at<float>(row, 160), z, 1e-4 * z) << row;
+    }
   }
   // Ceiling above: z = (3.0 - 1.2) fy / (cy - v).
   EXPECT_NEAR(v.depth.at<float>(0, 160), (3.0 - 1.2) * k.fy / k.cy, 1e-3);
