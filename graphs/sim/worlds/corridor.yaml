@@ -1,4 +1,4 @@
-# A 70 m office corridor, 2.4 m wide, with a wider hall half way. The target walks 62 m
+# A 75 m office corridor, 2.4 m wide, with a wider hall half way. The target walks 62 m
 # away from the robot at 1.0-1.2 m/s and stops twice. The robot starts 1.5 m behind them.
 name: corridor
 ceiling: 2.6
