@@ -13,3 +13,6 @@ foreach(t live_protocol_test live_page_test)
   add_dependencies(${t} tether_cli tether_synthetic_sources colour_person_detector tether_kalman_cv
     tether_control tether_core_nodes)
 endforeach()
+# The shipped Foxglove layout against the colour follower's channels (an in-process LiveView).
+tether_add_test(live_layout_test SOURCES layout_test.cpp LIBRARIES tether_live)
+add_dependencies(live_layout_test video_source colour_person_detector tether_kalman_cv tether_control)

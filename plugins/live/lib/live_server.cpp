@@ -416,6 +416,7 @@ FoxgloveServer::FoxgloveServer(ServerOptions options, std::vector<Channel> chann
   s.flush_timer = std::make_unique<asio::steady_timer>(s.ws.get_io_service());
   s.arm_flush_timer();
   s.thread = std::thread([&s] {
+    if (s.opt.on_thread_start) s.opt.on_thread_start();
     try {
       s.ws.run();
     } catch (const std::exception& e) {

@@ -31,6 +31,7 @@ struct ServerOptions {
   size_t queue_bytes = 8u << 20;     ///< per client: their bytes
   size_t high_water = 1u << 20;      ///< socket buffer beyond which frames wait in the queue
   size_t max_clients = 64;
+  std::function<void()> on_thread_start;  ///< run first on the network thread (its priority)
 };
 
 /// One connected client, for statistics.

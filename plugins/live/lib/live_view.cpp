@@ -1,6 +1,9 @@
 #include "live_view.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <condition_variable>
@@ -43,6 +46,16 @@ const char* kStatsSchema = R"({
 
 const char* kStatsTopic = "/tether/stats";
 
+}  // namespace
+
+void lower_priority() {
+  // Linux: nice applies per thread (by its tid); a view that competes with the graph for a
+  // busy CPU loses, so the graph's frame rate and latency stay as they were.
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+}
+
+namespace {
+
 std::string param_type_name(ParamType t) { return to_string(t); }
 
 json param_spec_json(const std::string& node, const ParamSpec& ps, const ParamValue& value) {
@@ -84,9 +97,10 @@ struct LiveView::Impl {
   json graph;
   std::unique_ptr<FoxgloveServer> server;
 
-  std::mutex m;  ///< wakes the encoder; `latest_stats`, counters
+  std::mutex m;  ///< stops the encoder; `latest_stats`, counters
   std::condition_variable wake;
-  bool work = false, stop = false;
+  bool stop = false;
+  static constexpr int kPollMs = 5;  ///< how often the encoder looks for new messages
   std::string latest_stats = "{}";
   LiveCounters counters;
   std::atomic<uint64_t> thinned{0};
@@ -200,11 +214,8 @@ struct LiveView::Impl {
     int64_t seen = newest_stamp.load(std::memory_order_relaxed);
     while (p.stamp_ns > seen && !newest_stamp.compare_exchange_weak(seen, p.stamp_ns)) {
     }
-    {
-      std::lock_guard<std::mutex> lock(m);
-      work = true;
-    }
-    wake.notify_one();
+    // No wake-up from here: the encoder looks every kPollMs, so that the graph's threads make
+    // no system call for the view.
   }
 
   // The clock of the run: the steady clock in real-time runs, the packets' own (replay, sim
@@ -303,9 +314,8 @@ struct LiveView::Impl {
     for (;;) {
       {
         std::unique_lock<std::mutex> lock(m);
-        wake.wait_until(lock, std::min(next_stats, next_time), [this] { return work || stop; });
+        wake.wait_for(lock, std::chrono::milliseconds(kPollMs), [this] { return stop; });
         if (stop) return;
-        work = false;
       }
       encode_pending();
       const auto now = std::chrono::steady_clock::now();
@@ -422,6 +432,7 @@ LiveView::LiveView(Runtime& rt, LiveOptions options)
   };
   ServerOptions so = s.opt.server;
   so.capabilities.push_back("time");
+  so.on_thread_start = lower_priority;
   so.metadata["graph"] = s.opt.graph_file;
   so.metadata["stats_topic"] = kStatsTopic;
   s.server = std::make_unique<FoxgloveServer>(so, std::move(channels), std::move(cb));
@@ -430,13 +441,18 @@ LiveView::LiveView(Runtime& rt, LiveOptions options)
   rt.set_param_listener([&s](const std::string& node, const std::string& param, const ParamValue& v) {
     s.server->parameters_changed(json::array({parameter(node + "." + param, v)}));
   });
-  s.encoder = std::thread([&s] { s.encoder_loop(); });
+  s.encoder = std::thread([&s] {
+    lower_priority();
+    s.encoder_loop();
+  });
 }
 
 LiveView::~LiveView() {
   Impl& s = *impl_;
   s.rt.set_output_tap(nullptr);
   s.rt.set_param_listener(nullptr);
+  for (const auto& c : s.chans)
+    if (c->node >= 0) s.rt.tap_output(c->node, c->output, false);
   {
     std::lock_guard<std::mutex> lock(s.m);
     s.stop = true;

@@ -37,6 +37,10 @@ struct LiveCounters {
   uint64_t failed = 0;    ///< messages that could not be encoded
 };
 
+/// Makes the calling thread give way to the graph's threads (nice 10): the view's encoder and
+/// network threads call it.
+void lower_priority();
+
 class LiveView {
  public:
   /// Takes the runtime's output tap and parameter listener and starts serving; throws
