@@ -9,3 +9,6 @@ add_dependencies(sim_world_node_test tether_sim_world)
 tether_add_test(sim_fit_roundtrip_test SOURCES fit_roundtrip_test.cpp LIBRARIES tether_sim
   nlohmann_json::nlohmann_json)
 add_dependencies(sim_fit_roundtrip_test tether_cli tether_control)
+# Real-time pacing through build/bin/tether run.
+tether_add_test(sim_realtime_test SOURCES sim_realtime_test.cpp LIBRARIES nlohmann_json::nlohmann_json)
+add_dependencies(sim_realtime_test tether_cli tether_sim_world tether_core_nodes)
