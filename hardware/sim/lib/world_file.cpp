@@ -63,6 +63,11 @@ class Reader {
     return n ? number(n, where + k, lo, hi) : dflt;
   }
 
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a name (text), not a list or map");
+    return n.Scalar();
+  }
+
   bool boolean(const YAML::Node& n, const std::string& key) const {
     try {
       return n.as<bool>();
@@ -104,7 +109,7 @@ class Reader {
     only_keys(n, key, {"shape", "x", "y", "width", "depth", "diameter", "height", "yaw_deg", "rgb"});
     Occluder o;
     if (n["shape"]) {
-      const std::string s = n["shape"].as<std::string>();
+      const std::string s = text(n["shape"], key + ".shape");
       if (s == "box") o.shape = Occluder::Shape::Box;
       else if (s == "cylinder") o.shape = Occluder::Shape::Cylinder;
       else fail(n["shape"], key + ".shape", "'" + s + "' is not box or cylinder");
@@ -125,7 +130,7 @@ class Reader {
     only_keys(n, key, {"name", "shirt_rgb", "trousers_rgb", "hair_rgb", "hair_back", "height",
                        "start", "start_time", "accel", "path"});
     Person p;
-    p.name = n["name"] ? n["name"].as<std::string>() : key;
+    p.name = n["name"] ? text(n["name"], key + ".name") : key;
     if (n["shirt_rgb"]) p.shirt = rgb(n["shirt_rgb"], key + ".shirt_rgb");
     if (n["trousers_rgb"]) p.trousers = rgb(n["trousers_rgb"], key + ".trousers_rgb");
     if (n["hair_rgb"]) p.hair = rgb(n["hair_rgb"], key + ".hair_rgb");
@@ -181,62 +186,68 @@ World parse_world(const std::string& yaml, const std::string& file) {
     throw std::runtime_error(file + ":" + std::to_string(e.mark.line + 1) + ":" +
                              std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
-  Reader r(file);
-  if (!root.IsMap()) r.fail(root, "", "a world file is a map (walls, target, robot, ...)");
-  r.only_keys(root, "", {"name", "ceiling", "walls", "occluders", "target", "people", "lighting",
-                         "textures", "robot"});
-  World w;
-  w.file = file;
-  w.name = root["name"] ? root["name"].as<std::string>()
-                        : std::filesystem::path(file).stem().string();
-  w.ceiling = r.number_or(root, "ceiling", "", 2.6, 2.0, 20);
-  const YAML::Node walls = root["walls"];
-  if (!walls || !walls.IsSequence() || walls.size() == 0)
-    r.fail(walls ? walls : root, "walls", "a world needs a list of walls (polylines [[x, y], ...])");
-  for (size_t i = 0; i < walls.size(); ++i)
-    w.walls.push_back(r.wall(walls[i], "walls[" + std::to_string(i) + "]"));
-  if (const YAML::Node occ = root["occluders"]) {
-    if (!occ.IsSequence()) r.fail(occ, "occluders", "expected a list");
-    for (size_t i = 0; i < occ.size(); ++i)
-      w.occluders.push_back(r.occluder(occ[i], "occluders[" + std::to_string(i) + "]"));
-  }
-  if (!root["target"]) r.fail(root, "target", "missing: the person to follow");
-  w.target = r.person(root["target"], "target", true);
-  if (const YAML::Node ppl = root["people"]) {
-    if (!ppl.IsSequence()) r.fail(ppl, "people", "expected a list");
-    for (size_t i = 0; i < ppl.size(); ++i)
-      w.others.push_back(r.person(ppl[i], "people[" + std::to_string(i) + "]", false));
-  }
-  if (const YAML::Node l = root["lighting"]) {
-    if (!l.IsSequence()) r.fail(l, "lighting", "expected a list of {t, brightness, colour_temp_k}");
-    for (size_t i = 0; i < l.size(); ++i) {
-      const std::string k = "lighting[" + std::to_string(i) + "]";
-      r.only_keys(l[i], k, {"t", "brightness", "colour_temp_k"});
-      LightKey key;
-      if (!l[i]["t"]) r.fail(l[i], k + ".t", "missing: the time of this light, s");
-      key.t = r.number(l[i]["t"], k + ".t", 0, 1e6);
-      key.brightness = r.number_or(l[i], "brightness", k + ".", 1.0, 0.05, 5);
-      key.colour_temp_k = r.number_or(l[i], "colour_temp_k", k + ".", 4500, 1500, 12000);
-      if (!w.lighting.empty() && key.t <= w.lighting.back().t)
-        r.fail(l[i]["t"], k + ".t", "times must increase");
-      w.lighting.push_back(key);
+  // Wrong node types (a list where a name is expected, ...) are YAML errors at the node.
+  try {
+    Reader r(file);
+    if (!root.IsMap()) r.fail(root, "", "a world file is a map (walls, target, robot, ...)");
+    r.only_keys(root, "", {"name", "ceiling", "walls", "occluders", "target", "people", "lighting",
+                           "textures", "robot"});
+    World w;
+    w.file = file;
+    w.name = root["name"] ? r.text(root["name"], "name")
+                          : std::filesystem::path(file).stem().string();
+    w.ceiling = r.number_or(root, "ceiling", "", 2.6, 2.0, 20);
+    const YAML::Node walls = root["walls"];
+    if (!walls || !walls.IsSequence() || walls.size() == 0)
+      r.fail(walls ? walls : root, "walls", "a world needs a list of walls (polylines [[x, y], ...])");
+    for (size_t i = 0; i < walls.size(); ++i)
+      w.walls.push_back(r.wall(walls[i], "walls[" + std::to_string(i) + "]"));
+    if (const YAML::Node occ = root["occluders"]) {
+      if (!occ.IsSequence()) r.fail(occ, "occluders", "expected a list");
+      for (size_t i = 0; i < occ.size(); ++i)
+        w.occluders.push_back(r.occluder(occ[i], "occluders[" + std::to_string(i) + "]"));
     }
+    if (!root["target"]) r.fail(root, "target", "missing: the person to follow");
+    w.target = r.person(root["target"], "target", true);
+    if (const YAML::Node ppl = root["people"]) {
+      if (!ppl.IsSequence()) r.fail(ppl, "people", "expected a list");
+      for (size_t i = 0; i < ppl.size(); ++i)
+        w.others.push_back(r.person(ppl[i], "people[" + std::to_string(i) + "]", false));
+    }
+    if (const YAML::Node l = root["lighting"]) {
+      if (!l.IsSequence()) r.fail(l, "lighting", "expected a list of {t, brightness, colour_temp_k}");
+      for (size_t i = 0; i < l.size(); ++i) {
+        const std::string k = "lighting[" + std::to_string(i) + "]";
+        r.only_keys(l[i], k, {"t", "brightness", "colour_temp_k"});
+        LightKey key;
+        if (!l[i]["t"]) r.fail(l[i], k + ".t", "missing: the time of this light, s");
+        key.t = r.number(l[i]["t"], k + ".t", 0, 1e6);
+        key.brightness = r.number_or(l[i], "brightness", k + ".", 1.0, 0.05, 5);
+        key.colour_temp_k = r.number_or(l[i], "colour_temp_k", k + ".", 4500, 1500, 12000);
+        if (!w.lighting.empty() && key.t <= w.lighting.back().t)
+          r.fail(l[i]["t"], k + ".t", "times must increase");
+        w.lighting.push_back(key);
+      }
+    }
+    if (const YAML::Node t = root["textures"]) {
+      r.only_keys(t, "textures", {"seed", "wall_rgb", "floor_rgb", "ceiling_rgb", "clutter"});
+      w.textures.seed = static_cast<int>(r.number_or(t, "seed", "textures.", 1, 0, 2e9));
+      if (t["wall_rgb"]) w.textures.wall = r.rgb(t["wall_rgb"], "textures.wall_rgb");
+      if (t["floor_rgb"]) w.textures.floor = r.rgb(t["floor_rgb"], "textures.floor_rgb");
+      if (t["ceiling_rgb"]) w.textures.ceiling = r.rgb(t["ceiling_rgb"], "textures.ceiling_rgb");
+      w.textures.clutter = r.number_or(t, "clutter", "textures.", 0.5, 0, 4);
+    }
+    if (const YAML::Node rb = root["robot"]) {
+      r.only_keys(rb, "robot", {"x", "y", "heading_deg"});
+      w.robot_x = r.number_or(rb, "x", "robot.", 0);
+      w.robot_y = r.number_or(rb, "y", "robot.", 0);
+      w.robot_theta = r.number_or(rb, "heading_deg", "robot.", 0) * M_PI / 180;
+    }
+    return w;
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                             std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
-  if (const YAML::Node t = root["textures"]) {
-    r.only_keys(t, "textures", {"seed", "wall_rgb", "floor_rgb", "ceiling_rgb", "clutter"});
-    w.textures.seed = static_cast<int>(r.number_or(t, "seed", "textures.", 1, 0, 2e9));
-    if (t["wall_rgb"]) w.textures.wall = r.rgb(t["wall_rgb"], "textures.wall_rgb");
-    if (t["floor_rgb"]) w.textures.floor = r.rgb(t["floor_rgb"], "textures.floor_rgb");
-    if (t["ceiling_rgb"]) w.textures.ceiling = r.rgb(t["ceiling_rgb"], "textures.ceiling_rgb");
-    w.textures.clutter = r.number_or(t, "clutter", "textures.", 0.5, 0, 4);
-  }
-  if (const YAML::Node rb = root["robot"]) {
-    r.only_keys(rb, "robot", {"x", "y", "heading_deg"});
-    w.robot_x = r.number_or(rb, "x", "robot.", 0);
-    w.robot_y = r.number_or(rb, "y", "robot.", 0);
-    w.robot_theta = r.number_or(rb, "heading_deg", "robot.", 0) * M_PI / 180;
-  }
-  return w;
 }
 
 World load_world(const std::string& path) {

@@ -82,8 +82,10 @@ TEST(SimWorldFile, CorridorIsASixtyMetreWalkWithStops) {
   int stops = 0;
   for (const PathStep& s : w.target.path) {
     stops += s.stop;
-    if (!s.stop) EXPECT_LE(s.speed, 1.2);
-    if (!s.stop) EXPECT_GE(s.speed, 1.0);
+    if (!s.stop) {
+      EXPECT_LE(s.speed, 1.2);
+      EXPECT_GE(s.speed, 1.0);
+    }
   }
   EXPECT_GE(stops, 1);
 }
@@ -111,6 +113,13 @@ TEST(SimWorldFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\ntarget: {start: {x: 1, y: 0}, shirt_rgb: [1, 2]}\n"),
             "w.yaml:2:42: key 'target.shirt_rgb': expected [r, g, b], each 0-255");
   EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]\n"), "w.yaml:2:1: end of sequence flow not found");
+  EXPECT_EQ(error_of("name: [a, b]\nwalls: [[[0, 0], [1, 0]]]\ntarget: {start: {x: 1, y: 0}}\n"),
+            "w.yaml:1:7: key 'name': expected a name (text), not a list or map");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\ntarget: {start: {x: 1, y: 0}}\n"
+                     "occluders: [{x: 1, y: 1, shape: [box]}]\n"),
+            "w.yaml:3:33: key 'occluders[0].shape': expected a name (text), not a list or map");
+  EXPECT_EQ(error_of("walls: [[[0, 0], [1, 0]]]\ntarget: {start: {x: 1, y: 0}, hair_back: [1]}\n"),
+            "w.yaml:2:42: key 'target.hair_back': expected true or false");
   EXPECT_EQ(error_of("occluders: []\n"),
             "w.yaml:1:1: key 'walls': a world needs a list of walls (polylines [[x, y], ...])");
   try {
