@@ -5,6 +5,11 @@
 #include <tether/sim_types.hpp>
 #include <tether/types.hpp>
 
+#include <cmath>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+
 #include "simulation.hpp"
 
 namespace tether::sim {
@@ -103,9 +108,15 @@ class SimWorld : public Node {
       ctx.finish();
       return;
     }
-    if (auto v = ctx.get(cmd_vel_)) sim_->command_base(v->linear, v->angular);
-    if (auto h = ctx.get(head_cmd_))
-      sim_->command_head(h->rates ? h->pan_rate : h->pan, h->rates ? h->tilt_rate : h->tilt, h->rates);
+    if (auto v = ctx.get(cmd_vel_)) {
+      finite_or_throw("cmd_vel", {v->linear, v->angular});
+      sim_->command_base(v->linear, v->angular);
+    }
+    if (auto h = ctx.get(head_cmd_)) {
+      const double pan = h->rates ? h->pan_rate : h->pan, tilt = h->rates ? h->tilt_rate : h->tilt;
+      finite_or_throw("head_cmd", {pan, tilt});
+      sim_->command_head(pan, tilt, h->rates);
+    }
     if (!ctx.deterministic() && speedup_ > 0)
       ctx.sleep_until(wall0_ + static_cast<int64_t>(static_cast<double>(sim_->index() * sim_->period_ns()) / speedup_));
     ctx.set_stamp(kEpochNs + sim_->index() * sim_->period_ns());
@@ -137,6 +148,14 @@ class SimWorld : public Node {
   static constexpr int64_t kEpochNs = 1'000'000'000;  ///< stamp of sim time 0
 
  private:
+  // A NaN or infinite command is a bug upstream: stop with its port rather than drive with it.
+  void finite_or_throw(const char* port, std::initializer_list<double> values) const {
+    for (double x : values)
+      if (!std::isfinite(x))
+        throw std::runtime_error(std::string("input '") + port + "' got a non-finite command (" +
+                                 std::to_string(x) + "); check the node that sends it");
+  }
+
   Input<VelocityCommand> cmd_vel_;
   Input<PanTiltCommand> head_cmd_;
   Output<Image> image_;

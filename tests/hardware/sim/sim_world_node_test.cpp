@@ -171,6 +171,24 @@ TEST(SimWorldNode, MissingWorldFileIsAClearError) {
   EXPECT_NE(h.error().find("cannot read world file 'no/such.yaml'"), std::string::npos) << h.error();
 }
 
+TEST(SimWorldNode, NonFiniteCommandStopsTheRunNamingThePort) {
+  auto h = small();
+  h.feed("cmd_vel", tether::VelocityCommand{0.3, 0}, 0);
+  h.step();
+  h.feed("cmd_vel", tether::VelocityCommand{std::nan(""), 0}, 1);
+  EXPECT_FALSE(h.run());
+  EXPECT_NE(h.error().find("input 'cmd_vel' got a non-finite command (nan)"), std::string::npos)
+      << h.error();
+  auto g = small();
+  tether::PanTiltCommand head;
+  head.rates = true;
+  head.tilt_rate = INFINITY;
+  g.feed("head_cmd", head, 0);
+  EXPECT_FALSE(g.run());
+  EXPECT_NE(g.error().find("input 'head_cmd' got a non-finite command (inf)"), std::string::npos)
+      << g.error();
+}
+
 TEST(SimWorldNode, BadParameterIsRefused) {
   EXPECT_THROW(Harness::node("sim_world", {{"fps", 0.0}}), std::invalid_argument);
   EXPECT_THROW(Harness::node("sim_world", {{"pan_tau", -1.0}}), std::invalid_argument);
