@@ -4,9 +4,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
 #include <stdexcept>
 
 #include "person_motion.hpp"
+#include "simulation.hpp"
 #include "world.hpp"
 
 using namespace tether::sim;
@@ -149,4 +153,43 @@ TEST(SimWorldFile, AccelRampsTheSpeedUpFromAndDownToEachStop) {
   EXPECT_NEAR(m.at(11).x, 10 - 0.25, 1e-9);
   EXPECT_NEAR(m.at(12.5).x, 10, 1e-9);
   EXPECT_NEAR(m.at(12.5).speed, 0, 1e-9);
+}
+
+TEST(SimWorldFile, DamagedFilesAreErrorsNeverCrashes) {
+  // Seeded byte damage to a shipped world: each version loads (and renders) or is refused
+  // with a message naming the file; none crashes, hangs or throws anything else.
+  std::ifstream in(std::string(TETHER_SOURCE_DIR) + "/graphs/sim/worlds/occlusion.yaml");
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::mt19937 rng(5);
+  const std::string alphabet = "[]{}:,-. 0123456789ex\n#'\"a";
+  int refused = 0, loaded = 0;
+  for (int i = 0; i < 1500; ++i) {
+    std::string text = good;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const size_t at = rng() % text.size();
+      switch (rng() % 3) {
+        case 0: text[at] = alphabet[rng() % alphabet.size()]; break;
+        case 1: text.erase(at, 1 + rng() % 8); break;
+        default: text.insert(at, 1, alphabet[rng() % alphabet.size()]);
+      }
+    }
+    try {
+      const World w = parse_world(text, "w.yaml");
+      PersonMotion m(w.target);
+      (void)m.at(5.0);
+      if (++loaded % 25 == 0) {  // and some of them rendered
+        SimConfig c;
+        c.width = 16, c.height = 12;
+        Simulation sim(w, c);
+        sim.step();
+        EXPECT_EQ(sim.frame().image.cols, 16);
+      }
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("w.yaml", 0), 0u) << e.what();
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 100);
+  EXPECT_GT(loaded, 100);
 }
