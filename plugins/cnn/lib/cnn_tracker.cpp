@@ -48,6 +48,7 @@ void CnnTracker::retune(const TrackerConfig& c) {
   config_.missing_after_s = c.missing_after_s;
   config_.refind_threshold = c.refind_threshold;
   config_.depth_tolerance_m = c.depth_tolerance_m;
+  config_.depth_tolerance_quadratic = c.depth_tolerance_quadratic;
   config_.depth_fraction = c.depth_fraction;
   config_.motion_penalty = c.motion_penalty;
 }
@@ -262,7 +263,17 @@ TrackResult CnnTracker::track(const cv::Mat& bgr, const cv::Mat& depth, double t
   }
 
   const bool gate = !depth.empty() && depth_ref_ > 0;
-  if (gate && config_.scale_from_depth && init_depth_ > 0 && !missing_) {
+  const bool depth_hypotheses = gate && config_.scale_from_depth && init_depth_ > 0 && missing_;
+  double tolerance = config_.depth_tolerance_m;
+  if (depth_hypotheses) {
+    // Lost: the person may stand at any distance by now (round a corner, further down a
+    // corridor), so the last depth would gate them out. Each frame tries one distance, with
+    // the size and the gate that distance gives.
+    depth_ref_ = kMissingDepths[hypothesis_ % kMissingDepths.size()];
+    tolerance = std::max(tolerance, 0.2 * depth_ref_);
+  }
+  tolerance = std::max(tolerance, config_.depth_tolerance_quadratic * depth_ref_ * depth_ref_);
+  if (gate && config_.scale_from_depth && init_depth_ > 0) {
     const double k = init_depth_ / depth_ref_;  // apparent size goes as 1 / depth
     size_ = {init_size_.width * k, init_size_.height * k};
   }
@@ -287,7 +298,7 @@ TrackResult CnnTracker::track(const cv::Mat& bgr, const cv::Mat& depth, double t
     r.candidates += margin.rows * margin.cols;
     if (gate) {
       // Windows with too few pixels at the target's depth never compete (Fig. 2c).
-      const cv::Mat frac = depth_window_fraction(dwarp, depth_ref_, config_.depth_tolerance_m,
+      const cv::Mat frac = depth_window_fraction(dwarp, depth_ref_, tolerance,
                                                  patch, kScoreStride, margin.rows, margin.cols);
       for (int y = 0; y < margin.rows; ++y)
         for (int x = 0; x < margin.cols; ++x)
@@ -344,7 +355,8 @@ TrackResult CnnTracker::track(const cv::Mat& bgr, const cv::Mat& depth, double t
                        size_.width * s, size_.height * s);
   }
   last_score_ms_ = now_ms() - t0;
-  if (missing_) ++scan_index_;
+  // Missing mode: the next strip of the frame, after every distance was tried on this one.
+  if (missing_ && (!depth_hypotheses || ++hypothesis_ % kMissingDepths.size() == 0)) ++scan_index_;
 
   r.present = best > -1e29 &&
               r.response >= (missing_ ? std::max(config_.found_threshold, config_.refind_threshold)

@@ -3,6 +3,8 @@
 // target is found, scanning the whole frame after 0.5 s without it.
 #pragma once
 
+#include <array>
+
 #include <memory>
 #include <opencv2/core.hpp>
 #include <random>
@@ -24,6 +26,7 @@ struct TrackerConfig {
   double refind_threshold = 0.9;  ///< response that ends missing mode (a whole-frame scan
                                   ///< meets more look-alikes than a local search)
   double depth_tolerance_m = 0.25;
+  double depth_tolerance_quadratic = 0;  ///< gate at least this x depth^2 wide (stereo error)
   double depth_fraction = 0.7;    ///< share of a window's pixels that must be within tolerance
   int pool_size = 50;             ///< class-1 FIFO
   int negatives = 40;             ///< n: class-0 patches per training set (and class-1 copies)
@@ -104,6 +107,9 @@ class CnnTracker {
   double last_found_t_ = 0, now_t_ = 0;
   cv::Size image_size_;
   long frame_ = 0, swap_due_ = -1, scan_index_ = 0;
+  size_t hypothesis_ = 0;  ///< missing mode with depth: index into kMissingDepths
+  /// Distances (m) tried in turn in missing mode, about 1.45x apart.
+  static constexpr std::array<double, 6> kMissingDepths{1.0, 1.5, 2.2, 3.2, 4.6, 6.5};
   int updates_ = 0;
   std::vector<std::pair<float, cv::Rect2d>> scored_;  ///< last frame's windows at scale 1
   double last_score_ms_ = 0;

@@ -61,6 +61,11 @@ class CnnTrackerNode : public Node {
                                                            "look-alikes)")
         .range(0, 1)
         .on_change(retune);
+    s.param("depth_tolerance_quadratic", &c_.depth_tolerance_quadratic, 0.0,
+            "depth gate widens to this x depth^2 (m per m^2) where that exceeds "
+            "depth_tolerance_m: stereo depth error grows as depth^2 / (f B)")
+        .range(0, 1)
+        .on_change(retune);
     s.param("depth_tolerance_m", &c_.depth_tolerance_m, 0.25, "depth gate: +- m around the "
                                                               "previous depth")
         .range(0.01, 10)

@@ -1,0 +1,24 @@
+# Two 90-degree corners: the person leaves the field of view round each; the robot replicates their path (paper 2: about 30 cm error) and resumes following.
+# The stereo-CNN follower (followers/cnn.yaml) closed loop in the simulated world
+# worlds/corners.yaml. The sim node stands in for the stereo camera and the base (p2os_base) and
+# takes the base commands back.
+#
+#   tether run graphs/sim/corners_cnn.yaml --deterministic
+#
+# The last stdout line is the JSON summary (sim_score); output/sim/corners_cnn.avi is the camera
+# view with the track drawn, output/sim/corners_cnn.png the top-down paths (orange where the robot
+# replicated the person's path) and output/sim/corners_cnn_distance.png the distance over time.
+description: simulated corners -> stereo depth + CNN tracker -> follow supervisor -> base commands back to the sim
+include: [followers/cnn.yaml]
+nodes:
+  sim:
+    plugin: sim_world
+    params: {world: graphs/sim/worlds/corners.yaml, width: 640, height: 480, fps: 15, seed: 1,
+             camera_height: 1.2, hfov_deg: 90, stereo: true, baseline: 0.12, max_speed: 1.6}
+  score:
+    plugin: sim_score
+    params: {follower: cnn, distance: 1.5, world: graphs/sim/worlds/corners.yaml,
+             plot: output/sim/corners_cnn.png}
+  video:
+    plugin: overlay_video_writer
+    params: {path: output/sim/corners_cnn.avi, fps: 15}

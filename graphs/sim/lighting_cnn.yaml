@@ -1,0 +1,24 @@
+# Light changes from interior to daylight during the walk.
+# The stereo-CNN follower (followers/cnn.yaml) closed loop in the simulated world
+# worlds/lighting.yaml. The sim node stands in for the stereo camera and the base (p2os_base) and
+# takes the base commands back.
+#
+#   tether run graphs/sim/lighting_cnn.yaml --deterministic
+#
+# The last stdout line is the JSON summary (sim_score); output/sim/lighting_cnn.avi is the camera
+# view with the track drawn, output/sim/lighting_cnn.png the top-down paths (orange where the robot
+# replicated the person's path) and output/sim/lighting_cnn_distance.png the distance over time.
+description: simulated lighting -> stereo depth + CNN tracker -> follow supervisor -> base commands back to the sim
+include: [followers/cnn.yaml]
+nodes:
+  sim:
+    plugin: sim_world
+    params: {world: graphs/sim/worlds/lighting.yaml, width: 640, height: 480, fps: 15, seed: 1,
+             camera_height: 1.2, hfov_deg: 90, stereo: true, baseline: 0.12, max_speed: 1.6}
+  score:
+    plugin: sim_score
+    params: {follower: cnn, distance: 1.5, world: graphs/sim/worlds/lighting.yaml,
+             plot: output/sim/lighting_cnn.png}
+  video:
+    plugin: overlay_video_writer
+    params: {path: output/sim/lighting_cnn.avi, fps: 15}
