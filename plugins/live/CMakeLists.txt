@@ -33,3 +33,7 @@ tether_add_cli_command(tether_live_cli SOURCES cli/live_option.cpp
 
 install(DIRECTORY web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tether/live/web)
 install(DIRECTORY layouts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tether/live/layouts)
+
+# foxglove_server: a node that serves the streams a graph wires to it.
+tether_add_plugin(foxglove_server SOURCES nodes/foxglove_server.cpp
+  LIBRARIES tether_live tether_mcap spdlog::spdlog)

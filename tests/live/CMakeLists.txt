@@ -10,7 +10,7 @@ add_dependencies(live_runtime_hooks_test tether_core_nodes)
 tether_add_test(live_protocol_test SOURCES live_protocol_test.cpp LABELS long)
 tether_add_test(live_page_test SOURCES live_page_test.cpp LABELS long)
 foreach(t live_protocol_test live_page_test)
-  add_dependencies(${t} tether_cli tether_synthetic_sources colour_person_detector tether_kalman_cv
+  add_dependencies(${t} tether_cli foxglove_server tether_synthetic_sources colour_person_detector tether_kalman_cv
     tether_control tether_core_nodes)
 endforeach()
 # The shipped Foxglove layout against the colour follower's channels (an in-process LiveView).

@@ -80,7 +80,7 @@ class TetherProcess {
       ::execv(argv[0], argv.data());
       ::_exit(127);
     }
-    const std::regex re("live view: (http://[0-9.]+:([0-9]+)/[^ ]*)");
+    const std::regex re("(?:live view|foxglove_server): (http://[0-9.]+:([0-9]+)/[^ ]*)");
     for (int i = 0; i < 300 && url_.empty(); ++i) {  // plugins load in about a second
       std::smatch m;
       const std::string text = tether_test::slurp(log_);

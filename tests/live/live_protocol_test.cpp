@@ -185,3 +185,18 @@ TEST_F(LiveProtocol, BadAddressesAreClearErrors) {
             std::string::npos)
       << taken.out;
 }
+
+// A graph that chooses its streams: foxglove_server serves what is wired to it.
+TEST_F(LiveProtocol, FoxgloveServerNodeServesItsInputs) {
+  TetherProcess tether("tests/live/fox_node_graph.yaml");
+  ASSERT_FALSE(tether.url().empty()) << tether.log();
+  const json r = report_of(live_test::node("fox_node_check.js", tether.ws_url()));
+  ASSERT_TRUE(r["errors"].empty()) << r.dump(2);
+  EXPECT_EQ(r["channels"], json({{"/camera", "foxglove.CompressedImage"}, {"/truth", "tether.GroundTruth"}}));
+  EXPECT_GE(r["received"]["/camera"].get<int>(), 5);
+  EXPECT_GE(r["received"]["/truth"].get<int>(), 5);
+  EXPECT_EQ(r["format"], "jpeg");
+  EXPECT_TRUE(r["capabilities"].empty());
+  EXPECT_NE(r["status"].get<std::string>().find("no parameters"), std::string::npos) << r.dump(2);
+  EXPECT_EQ(tether.stop(), 130) << tether.log();
+}

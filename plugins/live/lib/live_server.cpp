@@ -78,8 +78,8 @@ struct FoxgloveServer::Impl {
   };
 
   ServerOptions opt;
-  std::vector<Channel> channels;
-  std::map<uint32_t, size_t> channel_index;
+  std::vector<Channel> channels;              ///< under m
+  std::map<uint32_t, size_t> channel_index;  ///< under m
   Callbacks cb;
   FoxgloveServer* owner = nullptr;
   std::string session_id;
@@ -188,10 +188,16 @@ struct FoxgloveServer::Impl {
       c.hdl = h;
       c.remote = con->get_remote_endpoint();
     }
-    std::vector<std::string> caps = {"parameters", "parametersSubscribe"};
+    std::vector<std::string> caps;
+    if (opt.parameters) caps = {"parameters", "parametersSubscribe"};
     caps.insert(caps.end(), opt.capabilities.begin(), opt.capabilities.end());
     send_text(h, server_info(opt.name, caps, session_id, opt.metadata));
-    send_text(h, advertise(channels));
+    std::vector<Channel> now;
+    {
+      std::lock_guard<std::mutex> lock(m);
+      now = channels;
+    }
+    send_text(h, advertise(now));
   }
 
   void on_close(connection_hdl h) {
@@ -259,7 +265,9 @@ struct FoxgloveServer::Impl {
     }
     const std::string op = j["op"].get<std::string>();
     try {
-      if (op == "subscribe") subscribe(h, j);
+      if (!opt.parameters && op.find("arameter") != std::string::npos)
+        send_text(h, status(2, "this server has no parameters (capability 'parameters' not given)"));
+      else if (op == "subscribe") subscribe(h, j);
       else if (op == "unsubscribe") unsubscribe(h, j);
       else if (op == "getParameters") get_parameters(h, j);
       else if (op == "setParameters") set_parameters(h, j);
@@ -491,6 +499,20 @@ void FoxgloveServer::parameters_changed(const json& parameters) {
       }
     }
     for (const auto& [h, j] : out) s.send_text(h, j);
+  });
+}
+
+void FoxgloveServer::add_channel(Channel channel) {
+  Impl& s = *impl_;
+  std::vector<connection_hdl> open;
+  {
+    std::lock_guard<std::mutex> lock(s.m);
+    s.channel_index[channel.id] = s.channels.size();
+    s.channels.push_back(channel);
+    for (auto& [h, c] : s.clients) open.push_back(h);
+  }
+  asio::post(s.ws.get_io_service(), [&s, channel, open] {
+    for (const auto& h : open) s.send_text(h, advertise({channel}));
   });
 }
 

@@ -31,6 +31,7 @@ struct ServerOptions {
   size_t queue_bytes = 8u << 20;     ///< per client: their bytes
   size_t high_water = 1u << 20;      ///< socket buffer beyond which frames wait in the queue
   size_t max_clients = 64;
+  bool parameters = true;  ///< capabilities parameters and parametersSubscribe
   std::function<void()> on_thread_start;  ///< run first on the network thread (its priority)
 };
 
@@ -77,6 +78,8 @@ class FoxgloveServer {
   void publish_time(uint64_t stamp_ns);
   /// parameterValues to the clients subscribed to these parameters; any thread.
   void parameters_changed(const nlohmann::json& parameters);
+  /// Adds a channel (its id unused so far) and advertises it to every client; any thread.
+  void add_channel(Channel channel);
   /// True when some client subscribes to `channel`.
   bool subscribed(uint32_t channel) const;
 
