@@ -43,6 +43,9 @@ class Base {
   void advance(double t, double max_step = 1e-3);
 
   const Pose2& pose() const { return pose_; }  ///< true pose, world frame
+  /// Moves the true pose where the world puts it (pushed back from a wall); the wheels, and
+  /// so the odometry, do not notice.
+  void place(double x, double y) { pose_.x = x, pose_.y = y; }
   bool moving() const { return std::abs(linear()) > 1e-4 || std::abs(angular()) > 1e-4; }
   double linear() const { return speed_.y(); }
   double angular() const { return rotation_.y(); }

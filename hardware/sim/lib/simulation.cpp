@@ -1,5 +1,6 @@
 #include "simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -29,6 +30,50 @@ Simulation::Simulation(World world, SimConfig config)
   std::vector<std::vector<Bgr>> faces;
   for (size_t i = 0; i < motion_.size(); ++i) faces.push_back(skin.face(c_.seed * 1000003 + i));
   renderer_ = std::make_unique<Renderer>(world_, k_in_, std::move(faces));
+  for (const Wall& w : world_.walls)
+    for (size_t i = 0; i + 1 < w.points.size() + (w.closed ? 1 : 0); ++i) {
+      const auto& a = w.points[i];
+      const auto& b = w.points[(i + 1) % w.points.size()];
+      obstacles_.push_back({a[0], a[1], b[0], b[1]});
+    }
+  for (const Occluder& o : world_.occluders) {
+    if (o.shape == Occluder::Shape::Cylinder) {
+      obstacles_.push_back({o.x, o.y, o.x, o.y, std::max(o.width, o.depth) / 2});
+      continue;
+    }
+    const double c = std::cos(o.yaw), s = std::sin(o.yaw), hw = o.width / 2, hd = o.depth / 2;
+    double px[4], py[4];
+    for (int i = 0; i < 4; ++i) {
+      const double lx = (i == 1 || i == 2) ? hw : -hw, ly = i >= 2 ? hd : -hd;
+      px[i] = o.x + c * lx - s * ly, py[i] = o.y + s * lx + c * ly;
+    }
+    for (int i = 0; i < 4; ++i)
+      obstacles_.push_back({px[i], py[i], px[(i + 1) % 4], py[(i + 1) % 4]});
+  }
+}
+
+// The base cannot drive through walls or occluders: pushed back out to its radius (it slides
+// along them). A frame's motion (under 0.1 m) is far less than the radius, so it cannot tunnel.
+void Simulation::collide() {
+  bumped_ = false;
+  if (c_.robot_radius <= 0) return;
+  double x = base_.pose().x, y = base_.pose().y;
+  for (int pass = 0; pass < 2; ++pass)  // a corner pushes from two sides
+    for (const Obstacle& o : obstacles_) {
+      double qx = o.x0, qy = o.y0, r = c_.robot_radius;
+      if (o.radius > 0) {
+        r += o.radius;
+      } else {
+        const double ex = o.x1 - o.x0, ey = o.y1 - o.y0, L2 = ex * ex + ey * ey;
+        const double u = L2 > 0 ? std::clamp(((x - o.x0) * ex + (y - o.y0) * ey) / L2, 0.0, 1.0) : 0;
+        qx = o.x0 + u * ex, qy = o.y0 + u * ey;
+      }
+      const double dx = x - qx, dy = y - qy, d = std::hypot(dx, dy);
+      if (d >= r || d < 1e-12) continue;
+      x = qx + dx / d * r, y = qy + dy / d * r;
+      bumped_ = true;
+    }
+  if (bumped_) base_.place(x, y);
 }
 
 double Simulation::time() const { return static_cast<double>(k_ * period_ns_) * 1e-9; }
@@ -48,6 +93,7 @@ void Simulation::command_head(double pan, double tilt, bool rates) {
 void Simulation::step() {
   ++k_;
   base_.advance(time());
+  collide();
   head_.advance(time());
 }
 
@@ -129,6 +175,7 @@ SimFrame Simulation::frame() const {
   s.t_s = f.t;
   s.robot_x = base_.pose().x, s.robot_y = base_.pose().y, s.robot_theta = base_.pose().theta;
   s.robot_linear = base_.linear(), s.robot_angular = base_.angular();
+  s.robot_bumped = bumped_;
   s.head_pan = head_.pan(), s.head_tilt = head_.tilt();
   for (size_t i = 0; i < n; ++i) {
     SimPerson sp;

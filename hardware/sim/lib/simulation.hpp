@@ -29,6 +29,7 @@ struct SimConfig {
   double noise = 2.0;           ///< camera noise std, grey levels
   uint64_t seed = 1;
   std::string skin_file;        ///< empty: built-in skin tone
+  double robot_radius = 0.26;   ///< m, the base's footprint against walls and occluders; 0: none
   double duration_s = 0;        ///< 0: the target's script plus tail_s
   double tail_s = 3;
   BaseParams base;
@@ -71,8 +72,16 @@ class Simulation {
   const Base& base() const { return base_; }
   const Head& head() const { return head_; }
   std::vector<ScenePerson> people_at(double t) const;
+  bool bumped() const { return bumped_; }  ///< the base touched a wall or occluder last step
 
  private:
+  void collide();
+  struct Obstacle {
+    double x0, y0, x1, y1;  ///< a segment
+    double radius = 0;      ///< > 0: a circle of this radius at (x0, y0) instead
+  };
+  std::vector<Obstacle> obstacles_;
+  bool bumped_ = false;
   World world_;
   SimConfig c_;
   int64_t period_ns_;

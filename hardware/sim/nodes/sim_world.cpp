@@ -48,6 +48,9 @@ class SimWorld : public Node {
     s.param("stereo", &c_.stereo, false, "render the right camera too and send `pair`");
     s.param("baseline", &c_.baseline, 0.12, "stereo baseline, m").range(0.01, 2);
     s.param("noise", &c_.noise, 2.0, "camera noise std, grey levels").range(0, 64);
+    s.param("robot_radius", &c_.robot_radius, 0.26,
+            "m, the base's footprint: walls and occluders stop it (0: drives through them)")
+        .range(0, 2);
     s.param("duration_s", &c_.duration_s, 0.0,
             "sim seconds to run (0: the target's script plus 3 s)").min(0);
     s.param("speedup", &speedup_, 1.0,

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "robot.hpp"
+#include "simulation.hpp"
 
 using namespace tether::sim;
 
@@ -174,4 +175,30 @@ TEST(SimOdometry, ScaleDriftAndNoiseAsConfigured) {
   EXPECT_EQ(a.x, a2.x);  // seeded: the same error every run
   EXPECT_EQ(a.theta, a2.theta);
   EXPECT_NE(a.x, c.x);
+}
+
+TEST(SimBase, WallsStopTheBaseButNotItsOdometry) {
+  World w;
+  w.file = "test";
+  w.walls.push_back({{{-5, 1.0}, {5, 1.0}}, false});  // a wall 1 m to the left
+  w.target.start_x = 4;
+  w.robot_theta = M_PI / 2;                           // facing it
+  SimConfig c;
+  c.width = 16, c.height = 12, c.duration_s = 10;
+  Simulation sim(w, c);
+  for (int k = 0; k < 90; ++k) {  // 6 s at 0.5 m/s: 3 m of wheel motion
+    sim.command_base(0.5, 0);
+    sim.step();
+  }
+  const SimFrame f = sim.frame();
+  EXPECT_NEAR(f.state.robot_y, 1.0 - c.robot_radius, 1e-9);  // against the wall
+  EXPECT_TRUE(f.state.robot_bumped);
+  EXPECT_GT(f.odom.x, 2.5);  // the wheels turned on (odometry frame: x ahead)
+  c.robot_radius = 0;        // no footprint: through it
+  Simulation ghost(w, c);
+  for (int k = 0; k < 90; ++k) {
+    ghost.command_base(0.5, 0);
+    ghost.step();
+  }
+  EXPECT_GT(ghost.frame().state.robot_y, 2.5);
 }

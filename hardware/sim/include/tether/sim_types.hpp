@@ -21,6 +21,7 @@ struct SimState {
   double t_s = 0;                            ///< sim time since the start
   double robot_x = 0, robot_y = 0, robot_theta = 0;  ///< true base pose, world frame
   double robot_linear = 0, robot_angular = 0;        ///< true base velocities
+  bool robot_bumped = false;                 ///< the base was pushed back from a wall or occluder
   double head_pan = 0, head_tilt = 0;        ///< true head angles, rad
   std::vector<SimPerson> people;             ///< [0] is the target
   double target_walked_m = 0;                ///< distance the target has walked so far
