@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
-.PHONY: all deps configure build demo test check-sanitizers fuzz bench clean install
+.PHONY: all deps configure build demo test scenarios check-sanitizers fuzz bench clean install
 
 all: build
 
@@ -23,7 +23,11 @@ demo: build
 	@scripts/demo.sh $(BUILD_DIR)
 
 test: build
-	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900 -LE scenario
+
+# The full simulated scenarios (graphs/sim) with the simulator issue's goals, about 10 minutes.
+scenarios: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 900 -L scenario
 
 # ASan+UBSan over the whole suite, TSan over the multi-threaded tests (build-asan, build-tsan).
 check-sanitizers: deps

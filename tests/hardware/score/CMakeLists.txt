@@ -1,7 +1,17 @@
 if(TARGET tether_sim_score_lib)
   tether_add_test(follow_score_test SOURCES follow_score_test.cpp LIBRARIES tether_sim_score_lib)
-  # graphs/sim scenarios through build/bin/tether; the full walks only in `make scenarios`.
+  # graphs/sim scenarios through build/bin/tether: the short ones in every ctest run, the full
+  # walks with the issue's goals only under the "scenario" label (make scenarios).
   tether_add_test(scenario_test SOURCES scenario_test.cpp LIBRARIES nlohmann_json::nlohmann_json
     LABELS slow)
-  add_dependencies(scenario_test tether_cli tether_sim_world tether_sim_score)
+  tether_add_test(scenario_full_test SOURCES scenario_test.cpp
+    LIBRARIES nlohmann_json::nlohmann_json LABELS scenario)
+  target_compile_definitions(scenario_full_test PRIVATE TETHER_SCENARIO_FULL=1)
+  foreach(t scenario_test scenario_full_test)
+    add_dependencies(${t} tether_cli tether_sim_world tether_sim_score tether_control
+      tether_sinks colour_person_detector tether_kalman_cv)
+    if(TARGET cnn_tracker)
+      add_dependencies(${t} cnn_tracker stereo_depth)
+    endif()
+  endforeach()
 endif()
