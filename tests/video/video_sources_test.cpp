@@ -202,3 +202,24 @@ TEST(OtbSource, MissingSequenceIsAClearError) {
   ASSERT_FALSE(r.ok);
   EXPECT_NE(r.error.find("/nonexistent/Seq"), std::string::npos) << r.error;
 }
+
+// The colour pipeline's camera: a real V4L2 device node when this machine has one (robot
+// laptops do; CI machines do not, and then the test is skipped, saying so).
+TEST(VideoSource, ReadsARealV4l2DeviceWhenPresent) {
+  std::string device;
+  for (int i = 0; i < 10 && device.empty(); ++i) {
+    const std::string p = "/dev/video" + std::to_string(i);
+    if (std::filesystem::exists(p)) device = p;
+  }
+  if (device.empty()) GTEST_SKIP() << "no /dev/video0..9 on this machine";
+  auto g = video_graph({{"path", device}, {"max_frames", "3"}, {"width", "640"},
+                        {"height", "480"}});
+  const RunResult r = run(g);
+  // A node that is not a capture device (a metadata node of a UVC camera) is refused by name.
+  if (!r.ok) {
+    EXPECT_NE(r.error.find(device), std::string::npos) << r.error;
+    return;
+  }
+  ASSERT_EQ(seen().sizes.size(), 3u) << device;
+  EXPECT_GT(seen().sizes[0].area(), 0);
+}
