@@ -101,6 +101,12 @@ void local_box_corners(double yaw, double pitch, const double s[3], const double
 
 }  // namespace
 
+std::array<double, 3> light_gains(const LightKey& light) {
+  const auto tg = temperature_rgb(light.colour_temp_k), t5 = temperature_rgb(5000);
+  return {light.brightness * tg[0] / t5[0], light.brightness * tg[1] / t5[1],
+          light.brightness * tg[2] / t5[2]};
+}
+
 Intrinsics Intrinsics::from_hfov(int width, int height, double hfov_deg) {
   Intrinsics k;
   k.width = width, k.height = height;
@@ -277,10 +283,9 @@ void Renderer::render(const CameraPose& cam, const std::vector<ScenePerson>& peo
     }
   }
 
-  const auto tg = temperature_rgb(light.colour_temp_k), t5 = temperature_rgb(5000);
-  const float gain[3] = {float(light.brightness) * tg[0] / t5[0],
-                         float(light.brightness) * tg[1] / t5[1],
-                         float(light.brightness) * tg[2] / t5[2]};
+  const auto lg = light_gains(light);
+  const float gain[3] = {float(lg[0] * opt.camera_gain[0]), float(lg[1] * opt.camera_gain[1]),
+                         float(lg[2] * opt.camera_gain[2])};
   const float ceil_z = float(w_.ceiling);
   const float ceil_rgb[3] = {float(w_.textures.ceiling[2]), float(w_.textures.ceiling[1]),
                              float(w_.textures.ceiling[0])};

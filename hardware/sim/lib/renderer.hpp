@@ -6,6 +6,7 @@
 // Rows are shared out with cv::parallel_for_; the output does not depend on the threads.
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
 #include <cstdint>
 #include <vector>
@@ -46,7 +47,12 @@ struct ScenePerson {
 struct RenderOptions {
   double noise = 0;        ///< camera noise std, grey levels
   uint64_t noise_seed = 0; ///< different per frame
+  std::array<double, 3> camera_gain{1, 1, 1};  ///< B G R gains of the camera (white balance, exposure)
 };
+
+/// The light's B G R gains on surface colours: brightness times the colour temperature's
+/// colour, white balance fixed at 5000 K.
+std::array<double, 3> light_gains(const LightKey& light);
 
 class Renderer {
  public:

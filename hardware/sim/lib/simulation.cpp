@@ -30,6 +30,7 @@ Simulation::Simulation(World world, SimConfig config)
   std::vector<std::vector<Bgr>> faces;
   for (size_t i = 0; i < motion_.size(); ++i) faces.push_back(skin.face(c_.seed * 1000003 + i));
   renderer_ = std::make_unique<Renderer>(world_, k_in_, std::move(faces));
+  if (c_.auto_exposure_s > 0) camera_gain_ = adapted_gain(0);  // adapted at the start
   for (const Wall& w : world_.walls)
     for (size_t i = 0; i + 1 < w.points.size() + (w.closed ? 1 : 0); ++i) {
       const auto& a = w.points[i];
@@ -90,8 +91,22 @@ void Simulation::command_head(double pan, double tilt, bool rates) {
   head_.command(time(), pan, tilt, rates);
 }
 
+// The gains the camera settles at under the light at t: channels balanced, and a share of the
+// light's brightness undone.
+std::array<double, 3> Simulation::adapted_gain(double t) const {
+  const auto g = light_gains(light_at(world_, t));
+  const double mean = (g[0] + g[1] + g[2]) / 3;
+  const double exposure = std::pow(mean, -c_.exposure_compensation);
+  return {mean / g[0] * exposure, mean / g[1] * exposure, mean / g[2] * exposure};
+}
+
 void Simulation::step() {
   ++k_;
+  if (c_.auto_exposure_s > 0) {  // first-order lag towards the adapted gains, per frame
+    const auto target = adapted_gain(time());
+    const double a = 1 - std::exp(-1.0 / (c_.fps * c_.auto_exposure_s));
+    for (int i = 0; i < 3; ++i) camera_gain_[i] += a * (target[i] - camera_gain_[i]);
+  }
   base_.advance(time());
   collide();
   head_.advance(time());
@@ -124,6 +139,7 @@ SimFrame Simulation::frame() const {
   const LightKey light = light_at(world_, f.t);
   RenderOptions opt;
   opt.noise = c_.noise;
+  opt.camera_gain = camera_gain_;
   opt.noise_seed = c_.seed * 0x9E3779B97F4A7C15ULL + static_cast<uint64_t>(k_) * 2;
   renderer_->render(cam, people, light, opt, &f.image, &f.depth, &f.ids);
   if (c_.stereo) {

@@ -4,6 +4,7 @@
 // bit for bit. Needs no tether runtime (the sim_world node wraps it).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ struct SimConfig {
   double noise = 2.0;           ///< camera noise std, grey levels
   uint64_t seed = 1;
   std::string skin_file;        ///< empty: built-in skin tone
+  /// Camera auto white balance and exposure: time constant (s) with which the camera's gains
+  /// follow the light (0: fixed gains, the light's changes reach the image whole). Adapted,
+  /// the channels are balanced and `exposure_compensation` of a brightness change undone.
+  double auto_exposure_s = 0;
+  double exposure_compensation = 0.7;
   double robot_radius = 0.26;   ///< m, the base's footprint against walls and occluders; 0: none
   double duration_s = 0;        ///< 0: the target's script plus tail_s
   double tail_s = 3;
@@ -82,6 +88,8 @@ class Simulation {
   };
   std::vector<Obstacle> obstacles_;
   bool bumped_ = false;
+  std::array<double, 3> camera_gain_{1, 1, 1};
+  std::array<double, 3> adapted_gain(double t) const;
   World world_;
   SimConfig c_;
   int64_t period_ns_;

@@ -48,6 +48,11 @@ class SimWorld : public Node {
     s.param("stereo", &c_.stereo, false, "render the right camera too and send `pair`");
     s.param("baseline", &c_.baseline, 0.12, "stereo baseline, m").range(0.01, 2);
     s.param("noise", &c_.noise, 2.0, "camera noise std, grey levels").range(0, 64);
+    s.param("auto_exposure_s", &c_.auto_exposure_s, 0.0,
+            "camera white balance and exposure follow the light with this time constant, s "
+            "(0: fixed camera gains)").range(0, 60);
+    s.param("exposure_compensation", &c_.exposure_compensation, 0.7,
+            "share of a brightness change the adapted exposure undoes").range(0, 1);
     s.param("robot_radius", &c_.robot_radius, 0.26,
             "m, the base's footprint: walls and occluders stop it (0: drives through them)")
         .range(0, 2);

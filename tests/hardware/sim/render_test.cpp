@@ -240,3 +240,24 @@ TEST(SimRender, SameImageWhateverTheNumberOfThreads) {
   EXPECT_EQ(cv::norm(one.ids, four.ids, cv::NORM_INF), 0);
   EXPECT_TRUE(one.state.people[1].visible);
 }
+
+TEST(SimRender, AutoExposureFollowsTheLightWithItsLag) {
+  World w = room(-9, -9, 1);
+  w.lighting = {{0, 0.8, 3200}, {1, 1.3, 6500}};
+  SimConfig c;
+  c.width = 160, c.height = 120, c.noise = 0, c.auto_exposure_s = 1.0;
+  Simulation sim(w, c);
+  const cv::Scalar start = cv::mean(sim.frame().image);
+  for (int i = 0; i < 22; ++i) sim.step();  // 1.5 s: the light has changed, the camera lags
+  const cv::Scalar changing = cv::mean(sim.frame().image);
+  for (int i = 0; i < 150; ++i) sim.step();  // 11.5 s: adapted
+  const cv::Scalar adapted = cv::mean(sim.frame().image);
+  // Adapted under either light, the channels keep their balance (unlike a fixed camera's).
+  EXPECT_NEAR(adapted[2] / adapted[0], start[2] / start[0], 0.02 * start[2] / start[0]);
+  // Meanwhile daylight showed blue-ish, and brighter.
+  EXPECT_LT(changing[2] / changing[0], 0.9 * start[2] / start[0]);
+  // 30% of the brightness change stays (exposure_compensation 0.7).
+  const double b0 = start[0] + start[1] + start[2], b1 = adapted[0] + adapted[1] + adapted[2];
+  EXPECT_GT(b1, 1.05 * b0);
+  EXPECT_LT(b1, 1.3 * b0);
+}
