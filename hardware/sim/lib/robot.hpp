@@ -46,6 +46,7 @@ class Base {
   /// Moves the true pose where the world puts it (pushed back from a wall); the wheels, and
   /// so the odometry, do not notice.
   void place(double x, double y) { pose_.x = x, pose_.y = y; }
+  void place(const Pose2& p) { pose_ = p; }
   bool moving() const { return std::abs(linear()) > 1e-4 || std::abs(angular()) > 1e-4; }
   double linear() const { return speed_.y(); }
   double angular() const { return rotation_.y(); }

@@ -76,6 +76,7 @@ class Simulation {
   CameraPose camera_pose() const;
   const World& world() const { return world_; }
   const Base& base() const { return base_; }
+  Base& base() { return base_; }  ///< tests: to put the robot somewhere
   const Head& head() const { return head_; }
   std::vector<ScenePerson> people_at(double t) const;
   bool bumped() const { return bumped_; }  ///< the base touched a wall or occluder last step

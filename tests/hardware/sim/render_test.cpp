@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 #include <opencv2/core/utility.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <set>
 
 #include "renderer.hpp"
@@ -260,4 +262,36 @@ TEST(SimRender, AutoExposureFollowsTheLightWithItsLag) {
   const double b0 = start[0] + start[1] + start[2], b1 = adapted[0] + adapted[1] + adapted[2];
   EXPECT_GT(b1, 1.05 * b0);
   EXPECT_LT(b1, 1.3 * b0);
+}
+
+TEST(SimWorlds, CornersHideTheTargetFromARobotOnTheirPathBehind) {
+  // A robot exactly on the target's path, 1.5 m of it behind, looking along the path: the
+  // target goes out of its view round each of the two corners, and is seen again after.
+  const World w = load_world(std::string(TETHER_SOURCE_DIR) + "/graphs/sim/worlds/corners.yaml");
+  SimConfig c;
+  c.width = 160, c.height = 120;
+  Simulation sim(w, c);
+  PersonMotion m(w.target);
+  std::vector<PersonPose> trail;  // the target's poses every 10 ms
+  for (double t = 0; t <= m.end_time(); t += 0.01) trail.push_back(m.at(t));
+  std::vector<double> hidden;
+  for (size_t k = 0; !sim.done(); ++k, sim.step()) {
+    const PersonPose now = m.at(sim.time());
+    if (now.done || now.walked < 2) continue;
+    size_t j = 0;  // where the target was 1.5 m of path ago
+    while (j + 1 < trail.size() && trail[j + 1].walked <= now.walked - 1.5) ++j;
+    sim.base().place({trail[j].x, trail[j].y, trail[j].heading});
+    if (!sim.frame().truth.present) hidden.push_back(sim.time());
+  }
+  ASSERT_FALSE(hidden.empty());
+  // Two spells out of view: round the first corner (x 18) and round the second (y 13).
+  const auto gap = std::adjacent_find(hidden.begin(), hidden.end(),
+                                      [](double a, double b) { return b - a > 2.0; });
+  ASSERT_NE(gap, hidden.end()) << "one spell only, from " << hidden.front();
+  EXPECT_EQ(std::adjacent_find(gap + 1, hidden.end(), [](double a, double b) { return b - a > 2.0; }),
+            hidden.end());
+  std::cout << "out of view " << hidden.front() << "-" << *gap << " s and " << *(gap + 1) << "-"
+            << hidden.back() << " s\n";
+  EXPECT_GE(gap - hidden.begin() + 1, 3);   // at least 0.2 s each
+  EXPECT_GE(hidden.end() - gap - 1, 3);
 }
