@@ -20,7 +20,8 @@ nodes:
              depth_tolerance_quadratic: 0.03}
   sup:
     plugin: follow_supervisor
-    params: {distance: 1.5, kp_distance: 1.5, ki_distance: 0.3, max_linear: 1.5, max_angular: 1.2,
+    params: {distance: 1.5, kp_distance: 2.0, ki_distance: 0.1, max_linear: 1.5, max_reverse: 0.3,
+             max_angular: 1.2,
              lost_timeout: 0.5, history: 100, hfov_deg: 90, path_speed: 1.0}
 edges:
   - sim.pair -> depth.pair
