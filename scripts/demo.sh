@@ -18,8 +18,9 @@ print(f"demo: {s['follower']} follower in the {s['scenario']} scenario: {s['ende
 print(f"  followed the person {s['followed_m']:.1f} m; distance error mean {s['distance_error_mean_m']:.2f} m,"
       f" max {s['distance_error_max_m']:.2f} m")
 print(f"  {s['frames']} frames at {s['realtime_factor']:.1f}x real time")
-for f in [f"output/sim/{name}.avi", f"output/sim/{name}.png"]:
+for f in [f"output/sim/{name}.avi", f"output/sim/{name}.png", f"output/sim/{name}_distance.png"]:
     if os.path.exists(f):
         print(f"  {f:36s} {os.path.getsize(f):>10d} bytes")
-print("summary:", json.dumps(s))
+print("the camera view with the track: the .avi; both paths from above and the distance over time: the .png files")
 PY
+echo "$summary"
