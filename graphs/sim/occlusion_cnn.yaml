@@ -1,7 +1,7 @@
 # A short occlusion: someone crosses between the robot and the person.
 # The stereo-CNN follower (followers/cnn.yaml) closed loop in the simulated world
 # worlds/occlusion.yaml. The sim node stands in for the stereo camera and the base (p2os_base) and
-# takes the base commands back.
+# takes the base commands back. Its camera balances white and exposure as a real one does (0.5 s).
 #
 #   tether run graphs/sim/occlusion_cnn.yaml --deterministic
 #
@@ -14,7 +14,8 @@ nodes:
   sim:
     plugin: sim_world
     params: {world: graphs/sim/worlds/occlusion.yaml, width: 640, height: 480, fps: 15, seed: 1,
-             camera_height: 1.2, hfov_deg: 90, stereo: true, baseline: 0.12, max_speed: 1.6}
+             camera_height: 1.2, hfov_deg: 90, stereo: true, baseline: 0.12, max_speed: 1.6,
+             auto_exposure_s: 0.5, exposure_compensation: 1.0}
   score:
     plugin: sim_score
     params: {follower: cnn, distance: 1.5, world: graphs/sim/worlds/occlusion.yaml,

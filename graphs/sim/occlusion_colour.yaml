@@ -14,7 +14,8 @@ nodes:
   sim:
     plugin: sim_world
     params: {world: graphs/sim/worlds/occlusion.yaml, width: 640, height: 480, fps: 15, seed: 1,
-             camera_height: 1.4, max_speed: 1.6}
+             camera_height: 1.4, max_speed: 1.6,
+             auto_exposure_s: 0.5, exposure_compensation: 1.0}
   score:
     plugin: sim_score
     params: {follower: colour, distance: 1.5, world: graphs/sim/worlds/occlusion.yaml,

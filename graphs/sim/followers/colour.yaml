@@ -14,7 +14,9 @@ nodes:
     params: {init_box: [176, 62, 288, 418]}
   kf:
     plugin: kalman_cv
-    params: {q: [2000, 2000], r: [9, 9], window_scale: 2.0, max_misses: 5}
+    # A search window 1.5x the predicted box: 2x let a look-alike crossing near the person pull
+    # the track away (distractor, 1 of 4 seeds lost; 1.5x: none of 4).
+    params: {q: [2000, 2000], r: [9, 9], window_scale: 1.5, max_misses: 5}
   head:
     plugin: pan_tilt_pd
     params: {kp_pan: 3.0, kd_pan: 0.05, kp_tilt: 3.0, kd_tilt: 0.05, hfov_deg: 48.8,
