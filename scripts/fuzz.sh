@@ -15,7 +15,7 @@ mode=${1:-long}
 dir=${FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${JOBS:-$(nproc)}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader)
+[ ${#targets[@]} -gt 0 ] || targets=(graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader p2os_stream visca_stream)
 case $mode in
   long) seconds=${FUZZ_SECONDS:-300} ;;
   ci) seconds=${FUZZ_SECONDS:-30} ;;

@@ -72,3 +72,10 @@ if(ZSTD_LIBRARY AND LZ4_LIBRARY)
   add_custom_target(fuzz_seeds COMMAND make_mcap_seeds ${fuzz_dir}/corpus/mcap_reader
     DEPENDS make_mcap_seeds COMMENT "Writing the MCAP reader's seed corpus")
 endif()
+# Serial lines (hardware/): a Pioneer's P2OS packets and SIPs, a VISCA camera's replies.
+if(TARGET tether_p2os_protocol)
+  tether_add_fuzz_target(p2os_stream SOURCES p2os_stream_fuzz.cpp LIBRARIES tether_p2os_protocol)
+endif()
+if(TARGET tether_visca_protocol)
+  tether_add_fuzz_target(visca_stream SOURCES visca_stream_fuzz.cpp LIBRARIES tether_visca_protocol)
+endif()
