@@ -107,6 +107,30 @@ cv::Mat CnnTracker::region_input(const cv::Mat& bgr, const cv::Mat& depth, const
   return out;
 }
 
+namespace {
+// Share of the valid depth pixels in the bands left and right of `box` (half its width each)
+// that lie within +-tol of z.
+double beside_fraction(const cv::Mat& depth, const cv::Rect2d& box, double z, double tol) {
+  if (depth.empty()) return 0;
+  const cv::Rect img(0, 0, depth.cols, depth.rows);
+  const double w = box.width / 2;
+  int valid = 0, near = 0;
+  for (const cv::Rect2d& b : {cv::Rect2d(box.x - w, box.y, w, box.height),
+                              cv::Rect2d(box.x + box.width, box.y, w, box.height)}) {
+    const cv::Rect r = cv::Rect(cvRound(b.x), cvRound(b.y), cvRound(b.width), cvRound(b.height)) & img;
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      const float* d = depth.ptr<float>(y);
+      for (int x = r.x; x < r.x + r.width; ++x) {
+        if (!(d[x] > 0) || !std::isfinite(d[x])) continue;
+        ++valid;
+        near += std::abs(d[x] - z) <= tol;
+      }
+    }
+  }
+  return valid ? static_cast<double>(near) / valid : 0;
+}
+}  // namespace
+
 cv::Point2d CnnTracker::predicted_center() const {
   // Where the person would be had it kept its velocity since last seen (at most until the
   // whole frame is searched).
@@ -266,10 +290,11 @@ TrackResult CnnTracker::track(const cv::Mat& bgr, const cv::Mat& depth, double t
   const bool depth_hypotheses = gate && config_.scale_from_depth && init_depth_ > 0 && missing_;
   double tolerance = config_.depth_tolerance_m;
   if (depth_hypotheses) {
-    // Lost: the person may stand at any distance by now (round a corner, further down a
-    // corridor), so the last depth would gate them out. Each frame tries one distance, with
-    // the size and the gate that distance gives.
-    depth_ref_ = kMissingDepths[hypothesis_ % kMissingDepths.size()];
+    // Lost: the person has walked on (round a corner, further down a corridor) or come back,
+    // so the depth they were lost at would gate them out. Each frame tries one distance near
+    // it, with the size and the gate that distance gives; not every distance, or a wall far
+    // behind would pass the gate at its own depth.
+    depth_ref_ = lost_depth_ * kMissingDepthFactors[hypothesis_ % kMissingDepthFactors.size()];
     tolerance = std::max(tolerance, 0.2 * depth_ref_);
   }
   tolerance = std::max(tolerance, config_.depth_tolerance_quadratic * depth_ref_ * depth_ref_);
@@ -356,11 +381,16 @@ TrackResult CnnTracker::track(const cv::Mat& bgr, const cv::Mat& depth, double t
   }
   last_score_ms_ = now_ms() - t0;
   // Missing mode: the next strip of the frame, after every distance was tried on this one.
-  if (missing_ && (!depth_hypotheses || ++hypothesis_ % kMissingDepths.size() == 0)) ++scan_index_;
+  if (missing_ && (!depth_hypotheses || ++hypothesis_ % kMissingDepthFactors.size() == 0))
+    ++scan_index_;
 
   r.present = best > -1e29 &&
               r.response >= (missing_ ? std::max(config_.found_threshold, config_.refind_threshold)
                                       : config_.found_threshold);
+  // A person re-found at a tried distance stands out from what is beside them; a wall or a
+  // cupboard at that distance fills the sides too, and is not them.
+  if (r.present && depth_hypotheses && beside_fraction(depth, r.box, depth_ref_, tolerance) > 0.7)
+    r.present = false;
   if (r.present) {
     const cv::Point2d c(r.box.x + r.box.width / 2, r.box.y + r.box.height / 2);
     if (!missing_ && t_s > last_found_t_)
@@ -385,7 +415,11 @@ TrackResult CnnTracker::track(const cv::Mat& bgr, const cv::Mat& depth, double t
     ++updates_;
     schedule_training(bgr, depth);
   } else {
-    if (t_s - last_found_t_ >= config_.missing_after_s) missing_ = true;
+    if (!missing_ && t_s - last_found_t_ >= config_.missing_after_s) {
+      missing_ = true;
+      lost_depth_ = depth_ref_;
+      hypothesis_ = 0;
+    }
     const cv::Point2d c = predicted_center();
     r.box = {c.x - size_.width / 2, c.y - size_.height / 2, size_.width, size_.height};
   }

@@ -107,9 +107,10 @@ class CnnTracker {
   double last_found_t_ = 0, now_t_ = 0;
   cv::Size image_size_;
   long frame_ = 0, swap_due_ = -1, scan_index_ = 0;
-  size_t hypothesis_ = 0;  ///< missing mode with depth: index into kMissingDepths
-  /// Distances (m) tried in turn in missing mode, about 1.45x apart.
-  static constexpr std::array<double, 6> kMissingDepths{1.0, 1.5, 2.2, 3.2, 4.6, 6.5};
+  size_t hypothesis_ = 0;    ///< missing mode with depth: index into kMissingDepthFactors
+  double lost_depth_ = 0;    ///< the person's depth when missing mode began
+  /// Missing mode with depth: distances tried in turn, as factors of lost_depth_.
+  static constexpr std::array<double, 6> kMissingDepthFactors{1.0, 1.3, 1.7, 2.2, 2.8, 0.75};
   int updates_ = 0;
   std::vector<std::pair<float, cv::Rect2d>> scored_;  ///< last frame's windows at scale 1
   double last_score_ms_ = 0;

@@ -91,15 +91,15 @@ TEST(Scenario, CorridorColourShort) {
   EXPECT_NEAR(r.summary["frames"].get<int>(), 25 * 15, 1);  // frames at 0, 1/15, ... 25 s
 }
 
-// Stereo-CNN follower, corners: round the first corner (lost from view at about 19 s),
-// replicating the person's path, and following again.
+// Stereo-CNN follower, corners: the first 40 s, round both corners (the person is out of view
+// round at least one of them), replicating the person's path and following again.
 TEST(Scenario, CornersCnnShort) {
   SKIP_WITHOUT_CNN();
-  ScenarioRun r = scenario("corners_cnn", "--set sim.duration_s=30");
+  ScenarioRun r = scenario("corners_cnn", "--set sim.duration_s=40");
   ASSERT_EQ(r.status, 0) << r.out;
   expect_contract(r.summary, "corners", "cnn");
   EXPECT_EQ(r.summary["ended"], "stopped") << r.summary.dump();
-  EXPECT_GE(num(r.summary, "followed_m"), 26.0) << r.summary.dump();
+  EXPECT_GE(num(r.summary, "followed_m"), 36.0) << r.summary.dump();
   ASSERT_FALSE(r.summary["replication_error_max_m"].is_null()) << "never replicated";
   EXPECT_LE(num(r.summary, "replication_error_max_m"), 0.5) << r.summary.dump();
 }
