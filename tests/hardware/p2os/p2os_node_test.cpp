@@ -60,10 +60,13 @@ TEST(P2osBase, CommandsReachTheRobotWithinSpeedAndAccelerationLimits) {
 
     const auto vel = of(dev.commands(), kVel), rvel = of(dev.commands(), kRvel);
     ASSERT_GE(vel.size(), 10u);
-    ASSERT_EQ(vel.size(), rvel.size());
+    // VEL and RVEL go out in one write; the simulated robot's thread may be between the two
+    // when the commands are read here, so RVEL may lag by one.
+    ASSERT_LE(vel.size() - std::min(vel.size(), rvel.size()), 1u);
+    ASSERT_LE(rvel.size(), vel.size());
     for (size_t i = 1; i < vel.size(); ++i) {
       EXPECT_LE(std::abs(vel[i].arg), 400);
-      EXPECT_GE(rvel[i].arg, -29);
+      if (i < rvel.size()) EXPECT_GE(rvel[i].arg, -29);
       // 1 m/s^2 over at most 0.2 s per firing (the node's own clock), and a rounding.
       EXPECT_LE(vel[i].arg - vel[i - 1].arg, 201) << i;
     }
