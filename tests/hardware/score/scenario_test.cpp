@@ -4,14 +4,11 @@
 // walk (CTest, every run); `Full` cases walk it all (label "scenario": make scenarios).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <string>
 
+#include "cli_run.hpp"
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -28,22 +25,16 @@ struct ScenarioRun {
 ScenarioRun scenario(const std::string& name, const std::string& extra = "") {
   const fs::path dir = tether_test::scratch_dir() / name;
   fs::create_directories(dir);
-  const std::string cmd = "cd " TETHER_SOURCE_DIR " && TETHER_PLUGIN_PATH=" TETHER_PLUGIN_DIR
-                          " " TETHER_BINARY_DIR "/bin/tether run graphs/sim/" + name +
-                          ".yaml --deterministic --set score.plot=" + (dir / "top.png").string() +
-                          " --set video.path=" + (dir / "view.avi").string() + " " + extra +
-                          " 2>&1";
+  const tether_test::CliRun c = tether_test::run_tether(
+      "run graphs/sim/" + name + ".yaml --deterministic --set score.plot=" +
+      (dir / "top.png").string() + " --set video.path=" + (dir / "view.avi").string() + " " + extra);
   ScenarioRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  // The summary is the last line on stdout; logs go to stderr, so find the last JSON line.
-  std::istringstream lines(r.out);
-  for (std::string l; std::getline(lines, l);)
-    if (!l.empty() && l.front() == '{') r.summary = nlohmann::ordered_json::parse(l, nullptr, false);
+  r.status = c.code;
+  r.out = c.out + c.err;
+  try {
+    r.summary = c.last();  // the summary is stdout's last line
+  } catch (const std::exception&) {
+  }
   EXPECT_TRUE(fs::exists(dir / "top.png")) << "no top-down plot";
   EXPECT_GT(fs::exists(dir / "view.avi") ? fs::file_size(dir / "view.avi") : 0u, 10000u)
       << "no camera video";
