@@ -6,6 +6,7 @@ add_library(tether SHARED
   core/params.cpp
   core/spec.cpp
   core/plugin_registry.cpp
+  core/message_registry.cpp
   core/cli_registry.cpp
   core/graph_loader.cpp
   core/graph_builder.cpp

@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "tether/message_registry.hpp"
 #include "tether/plugin.hpp"
 #include "tether/registry.hpp"
 
@@ -165,8 +166,13 @@ bool PluginRegistry::load_file(const std::string& path) {
   }
   size_t errors_before = errors_.size(), plugins_before = plugins_.size();
   loading_file_ = canonical;
+  MessageRegistry::global().set_loading_file(canonical);
   void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
   loading_file_ = "(built-in)";
+  MessageRegistry::global().set_loading_file("(built-in)");
+  // A message type registered under a name another file holds with another layout.
+  for (std::string& e : MessageRegistry::global().take_errors())
+    errors_.push_back({canonical, std::move(e)});
   if (!handle) {
     const char* e = dlerror();
     errors_.push_back({canonical, "cannot load plugin library: " +

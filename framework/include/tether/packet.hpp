@@ -2,11 +2,13 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <typeinfo>
 
 namespace tether {
 
@@ -86,13 +88,22 @@ class Packet {
   const char* type_ = nullptr;
 };
 
+namespace detail {
+/// Records a type's name and layout in the MessageRegistry when a shared object is loaded,
+/// so that two structs under one name are refused at load (message_registry.hpp).
+bool declare_message_layout(const char* name, std::size_t size, std::size_t align,
+                            const char* cxx_type);
+}  // namespace detail
+
 }  // namespace tether
 
 /// Declares the name of a message type; use at global scope, once per type.
-#define TETHER_MESSAGE_TYPE(T, NAME)               \
-  template <>                                      \
-  struct tether::MessageTraits<T> {                \
-    static constexpr const char* name = NAME;      \
+#define TETHER_MESSAGE_TYPE(T, NAME)                                                     \
+  template <>                                                                            \
+  struct tether::MessageTraits<T> {                                                      \
+    static constexpr const char* name = NAME;                                            \
+    static inline const bool declared =                                                  \
+        ::tether::detail::declare_message_layout(NAME, sizeof(T), alignof(T), typeid(T).name()); \
   };
 
 TETHER_MESSAGE_TYPE(tether::Any, "*")
