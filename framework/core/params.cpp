@@ -13,6 +13,7 @@ const char* to_string(ParamType t) {
     case ParamType::Double: return "double";
     case ParamType::String: return "string";
     case ParamType::DoubleList: return "list of numbers";
+    case ParamType::StringList: return "list of strings";
   }
   return "?";
 }
@@ -27,6 +28,10 @@ std::string format_param(const ParamValue& v) {
   else if (auto* l = std::get_if<std::vector<double>>(&v)) {
     s << '[';
     for (size_t k = 0; k < l->size(); ++k) s << (k ? ", " : "") << (*l)[k];
+    s << ']';
+  } else if (auto* sl = std::get_if<std::vector<std::string>>(&v)) {
+    s << '[';
+    for (size_t k = 0; k < sl->size(); ++k) s << (k ? ", " : "") << (*sl)[k];
     s << ']';
   }
   return s.str();
@@ -68,6 +73,28 @@ std::string ParamSpec::check(const ParamValue& v) const {
         auto e = out_of_range(list[k]);
         if (!e.empty()) return "element " + std::to_string(k + 1) + ": " + e;
       }
+      return "";
+    }
+    case ParamType::StringList: {
+      const auto& list = std::get<std::vector<std::string>>(v);
+      if (list.size() < min_size || list.size() > max_size) {
+        std::string want = min_size == max_size ? "exactly " + std::to_string(min_size)
+                           : max_size == SIZE_MAX ? "at least " + std::to_string(min_size)
+                           : "from " + std::to_string(min_size) + " to " + std::to_string(max_size);
+        return "has " + std::to_string(list.size()) + " element" + (list.size() == 1 ? "" : "s") +
+               ", expects " + want;
+      }
+      if (!choices.empty())
+        for (size_t k = 0; k < list.size(); ++k) {
+          bool ok = false;
+          for (const auto& c : choices) ok = ok || c == list[k];
+          if (!ok) {
+            std::string names;
+            for (const auto& c : choices) names += (names.empty() ? "" : ", ") + c;
+            return "element " + std::to_string(k + 1) + ": '" + list[k] + "' is not one of: " +
+                   names;
+          }
+        }
       return "";
     }
     case ParamType::String:
@@ -125,6 +152,37 @@ std::string ParamSpec::parse(const ConfigValue& v, ParamValue& out) const {
       out = std::move(list);
       break;
     }
+    case ParamType::StringList: {
+      std::vector<std::string> list;
+      if (v.is_scalar()) {
+        // The older form of list parameters: "a,b,c" (blanks around each entry trimmed).
+        const std::string& t = v.text();
+        if (t.find_first_not_of(" \t") != std::string::npos) {
+          size_t from = 0;
+          while (true) {
+            const size_t comma = t.find(',', from);
+            std::string item = t.substr(from, comma == std::string::npos ? comma : comma - from);
+            const auto b = item.find_first_not_of(" \t");
+            const auto e = item.find_last_not_of(" \t");
+            list.push_back(b == std::string::npos ? "" : item.substr(b, e - b + 1));
+            if (comma == std::string::npos) break;
+            from = comma + 1;
+          }
+        }
+      } else if (v.is_list()) {
+        for (size_t k = 0; k < v.items().size(); ++k) {
+          const ConfigValue& e = v.items()[k];
+          if (!e.is_scalar())
+            return expect + "; element " + std::to_string(k + 1) + " (" + e.describe() +
+                   ") is not a string";
+          list.push_back(e.text());
+        }
+      } else if (!v.is_null()) {
+        return expect + " such as [/camera, /person], got " + v.describe();
+      }
+      out = std::move(list);
+      break;
+    }
   }
   return check(out);
 }
@@ -162,4 +220,11 @@ std::vector<double> Params::get<std::vector<double>>(const std::string& name) co
   return std::get<std::vector<double>>(raw(name));
 }
 
+}  // namespace tether
+
+namespace tether {
+template <>
+std::vector<std::string> Params::get<std::vector<std::string>>(const std::string& name) const {
+  return std::get<std::vector<std::string>>(raw(name));
+}
 }  // namespace tether

@@ -34,6 +34,16 @@ ParamDecl Spec::param(std::string name, std::vector<double> def, std::string doc
   return add_param(std::move(name), ParamType::DoubleList, std::move(def), std::move(doc));
 }
 
+ParamDecl Spec::param(std::string name, std::vector<std::string> def, std::string doc) {
+  return add_param(std::move(name), ParamType::StringList, std::move(def), std::move(doc));
+}
+
+ParamDecl Spec::param(std::string name, std::vector<std::string>* field,
+                      std::vector<std::string> def, std::string doc) {
+  return param<std::vector<std::string>, std::vector<std::string>>(std::move(name), field, def,
+                                                                   std::move(doc));
+}
+
 ParamDecl Spec::param(std::string name, std::vector<double>* field, std::vector<double> def,
                       std::string doc) {
   return param<std::vector<double>, std::vector<double>>(std::move(name), field, def,
@@ -80,6 +90,17 @@ template <>
 std::string Spec::config<std::string>(const std::string& name, std::string def) const {
   const ConfigValue* v = configured(name);
   return v && v->is_scalar() ? v->text() : def;
+}
+
+template <>
+std::vector<std::string> Spec::config<std::vector<std::string>>(
+    const std::string& name, std::vector<std::string> def) const {
+  const ConfigValue* v = configured(name);
+  if (!v) return def;
+  ParamSpec list{name, ParamType::StringList};
+  ParamValue out;
+  if (!list.parse(*v, out).empty()) return def;
+  return std::get<std::vector<std::string>>(out);
 }
 
 const ParamSpec* Spec::find_param(const std::string& name) const {

@@ -46,6 +46,39 @@ TEST(Params, TypedReadsWidenIntsAndRejectWrongTypes) {
   EXPECT_EQ(format_param(ParamValue{std::vector<double>{1, 2.5}}), "[1, 2.5]");
 }
 
+TEST(Params, StringListsReadYamlListsAndTheOlderCommaSeparatedString) {
+  Spec s;
+  std::vector<std::string> topics;
+  s.param("topics", &topics, std::vector<std::string>{}, "topics").size(0, 3);
+  const ParamSpec* p = s.find_param("topics");
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->type, ParamType::StringList);
+  EXPECT_STREQ(to_string(p->type), "list of strings");
+  ParamValue v;
+  EXPECT_EQ(p->parse(ConfigValue::parse_yaml("[/camera/image_raw, /person]"), v), "");
+  EXPECT_EQ(std::get<std::vector<std::string>>(v),
+            (std::vector<std::string>{"/camera/image_raw", "/person"}));
+  EXPECT_EQ(p->parse(ConfigValue(" /a, ,/c "), v), "");  // the older form; an empty entry kept
+  EXPECT_EQ(std::get<std::vector<std::string>>(v), (std::vector<std::string>{"/a", "", "/c"}));
+  EXPECT_EQ(p->parse(ConfigValue(""), v), "");
+  EXPECT_TRUE(std::get<std::vector<std::string>>(v).empty());
+  EXPECT_EQ(p->parse(ConfigValue::parse_yaml("[a, b, c, d]"), v),
+            "has 4 elements, expects from 0 to 3");
+  EXPECT_EQ(p->parse(ConfigValue::parse_yaml("{a: 1}"), v),
+            "expects list of strings such as [/camera, /person], got a map");
+  EXPECT_NE(p->parse(ConfigValue::parse_yaml("[[a]]"), v).find("element 1"), std::string::npos);
+  p->bind(ParamValue{std::vector<std::string>{"/x"}});
+  EXPECT_EQ(topics, std::vector<std::string>{"/x"});
+  EXPECT_EQ(format_param(ParamValue{std::vector<std::string>{"/a", "/b"}}), "[/a, /b]");
+
+  std::map<std::string, ConfigValue> config{{"topics", ConfigValue::parse_yaml("[/p, /q]")}};
+  Spec configured(&config);
+  EXPECT_EQ(configured.config<std::vector<std::string>>("topics", {}),
+            (std::vector<std::string>{"/p", "/q"}));
+  EXPECT_EQ(configured.config<std::vector<std::string>>("other", {"d"}),
+            std::vector<std::string>{"d"});
+}
+
 TEST(Ports, DeclarationOrderAndOptions) {
   struct Frame {};
   Spec s;

@@ -13,10 +13,13 @@
 
 namespace tether {
 
-enum class ParamType { Bool, Int, Double, String, DoubleList };
+/// StringList: a YAML list of strings (`[/camera, /person]`); a plain string is read as a
+/// comma-separated list, the form such parameters had before lists (`"/camera,/person"`).
+enum class ParamType { Bool, Int, Double, String, DoubleList, StringList };
 const char* to_string(ParamType t);
 
-using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<double>>;
+using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<double>,
+                                std::vector<std::string>>;
 std::string format_param(const ParamValue& v);
 
 /// What a node declares about one parameter.
@@ -98,5 +101,7 @@ template <>
 std::string Params::get<std::string>(const std::string& name) const;
 template <>
 std::vector<double> Params::get<std::vector<double>>(const std::string& name) const;
+template <>
+std::vector<std::string> Params::get<std::vector<std::string>>(const std::string& name) const;
 
 }  // namespace tether

@@ -72,8 +72,10 @@ constexpr ParamType param_type_of() {
   else if constexpr (std::is_floating_point_v<T>) return ParamType::Double;
   else if constexpr (std::is_same_v<T, std::string>) return ParamType::String;
   else if constexpr (std::is_same_v<T, std::vector<double>>) return ParamType::DoubleList;
+  else if constexpr (std::is_same_v<T, std::vector<std::string>>) return ParamType::StringList;
   else static_assert(sizeof(T) == 0, "bound parameters are bool, integers, floating point, "
-                                     "std::string or std::vector<double>");
+                                     "std::string, std::vector<double> or "
+                                     "std::vector<std::string>");
 }
 /// A checked parameter value as the field's type.
 template <class T>
@@ -139,6 +141,7 @@ class Spec {
   ParamDecl param(std::string name, const char* def, std::string doc);
   ParamDecl param(std::string name, std::string def, std::string doc);
   ParamDecl param(std::string name, std::vector<double> def, std::string doc);
+  ParamDecl param(std::string name, std::vector<std::string> def, std::string doc);
 
   /// A parameter bound to a member: `s.param("kp", &kp_, 1.5, "P gain").range(0, 10)`.
   /// The field holds the default at once, and the checked value before start(); a dynamic()
@@ -155,10 +158,13 @@ class Spec {
 
   ParamDecl param(std::string name, std::vector<double>* field, std::vector<double> def,
                   std::string doc);
+  ParamDecl param(std::string name, std::vector<std::string>* field,
+                  std::vector<std::string> def, std::string doc);
 
   /// What the graph file sets for parameter `name`, read during declare(), before parameters
   /// are checked: `def` when it is not set (or not readable as T; the check reports that).
-  /// T is bool, int, int64_t, double or std::string.
+  /// T is bool, int, int64_t, double, std::string or std::vector<std::string> (a list, or a
+  /// plain string read as a comma-separated list).
   template <class T>
   T config(const std::string& name, T def) const;
   /// The raw configured value, or null.
@@ -211,5 +217,8 @@ template <>
 double Spec::config<double>(const std::string& name, double def) const;
 template <>
 std::string Spec::config<std::string>(const std::string& name, std::string def) const;
+template <>
+std::vector<std::string> Spec::config<std::vector<std::string>>(
+    const std::string& name, std::vector<std::string> def) const;
 
 }  // namespace tether

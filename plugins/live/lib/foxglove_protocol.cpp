@@ -86,6 +86,8 @@ json parameter(const std::string& name, const ParamValue& value) {
     }
     j["value"] = std::move(a);
     if (finite) j["type"] = "float64_array";
+  } else if (const auto* sl = std::get_if<std::vector<std::string>>(&value)) {
+    j["value"] = *sl;
   }
   return j;
 }
