@@ -81,15 +81,15 @@ void EdgeQueue::push(Packet p, const std::atomic<bool>& abort, bool may_block) {
     space_.wait(seen, 20'000, 50'000'000);
   }
   blocked_since.store(0, std::memory_order_relaxed);
-  if (consumer) consumer->notify();
+  if (consumer) consumer->wake();
 }
 
 void EdgeQueue::close() {
   {
     Guard lock(m_, bounded_);
-    closed_ = true;
+    closed_.store(true, std::memory_order_seq_cst);
   }
-  if (consumer) consumer->notify();
+  if (consumer) consumer->wake();
 }
 
 void EdgeQueue::abandon() {
@@ -102,7 +102,7 @@ void EdgeQueue::abandon() {
     depth_.store(0, std::memory_order_relaxed);
   }
   space_.notify();
-  if (producer) producer->notify();
+  if (producer) producer->wake();
 }
 
 bool EdgeQueue::peek(Packet& out) {
@@ -123,7 +123,7 @@ bool EdgeQueue::pop(Packet& out) {
   }
   if (blocks_) {  // only a blocking producer waits, on a thread or in the pool
     space_.notify();
-    if (producer) producer->notify();
+    if (producer) producer->wake();
   }
   return true;
 }
@@ -135,7 +135,7 @@ void EdgeQueue::pop_discard(bool count_as_drop) {
 
 bool EdgeQueue::drained() {
   Guard lock(m_, bounded_);
-  return closed_ && count_ == 0;
+  return closed_.load(std::memory_order_relaxed) && count_ == 0;
 }
 
 

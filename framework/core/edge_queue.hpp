@@ -31,6 +31,8 @@ class EdgeQueue {
   bool pop(Packet& out);
   void pop_discard(bool count_as_drop);
   bool drained();  ///< closed and empty: nothing will ever arrive
+  /// The producer has closed it (readable from any thread: the pool's readiness check).
+  bool closed() const { return closed_.load(std::memory_order_seq_cst); }
 
   /// Readable from any thread (the supervisor's watchdog), without the queue's lock.
   size_t size() const { return depth_.load(std::memory_order_relaxed); }
@@ -40,8 +42,8 @@ class EdgeQueue {
     return blocks_ && size() >= limit_ && !abandoned_.load(std::memory_order_relaxed);
   }
 
-  Notifier* producer = nullptr;  ///< a pool producer's notifier, woken when room appears
-  Notifier* consumer = nullptr;  ///< woken on push and close
+  Wake* producer = nullptr;  ///< a pool producer's entry, woken when room appears
+  Wake* consumer = nullptr;  ///< woken on push and close
   std::atomic<int64_t> blocked_since{0};  ///< producer waiting for room since (0: not)
   std::atomic<uint64_t> delivered{0}, dropped{0};
   size_t max_depth = 0;
@@ -56,7 +58,7 @@ class EdgeQueue {
   QueuePolicy policy_;
   bool bounded_;
   bool blocks_;
-  bool closed_ = false;
+  std::atomic<bool> closed_{false};
   std::atomic<bool> abandoned_{false};
   std::atomic<size_t> depth_{0}, capacity_{0};  ///< copies of count_ and limit_ for other threads
   Notifier space_;  ///< producer waits here for room

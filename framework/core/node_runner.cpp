@@ -21,7 +21,7 @@ void RunShared::fail(const std::string& node, const std::string& what) {
 void RunShared::wake_all() {
   stop_wake.notify();
   std::lock_guard<std::mutex> lock(wakers_mutex);
-  for (Notifier* w : wakers) w->notify();
+  for (Wake* w : wakers) w->wake();
   if (abort.load())
     for (EdgeQueue* q : queues) q->wake_producer();
 }
@@ -181,15 +181,37 @@ void NodeRunner::fire_source() {
   if (ctx_.finished()) finish();
 }
 
-NodeRunner::Inputs NodeRunner::collect() {
-  if (trigger_ports_.empty() && latest_ports_.empty()) {
-    for (size_t p = 0; p < inputs.size(); ++p) {
-      if (!inputs[p]) continue;
-      if (spec.inputs()[p].mode == InputMode::Latest) latest_ports_.push_back(static_cast<int>(p));
-      else trigger_ports_.push_back(static_cast<int>(p));
-    }
-    heads_.resize(inputs.size());
+void NodeRunner::init_ports() {
+  if (ports_ready_) return;
+  ports_ready_ = true;
+  for (size_t p = 0; p < inputs.size(); ++p) {
+    if (!inputs[p]) continue;
+    if (spec.inputs()[p].mode == InputMode::Latest) latest_ports_.push_back(static_cast<int>(p));
+    else trigger_ports_.push_back(static_cast<int>(p));
   }
+  heads_.resize(inputs.size());
+}
+
+bool NodeRunner::may_fire() const {
+  if (done.load(std::memory_order_relaxed)) return false;
+  if (trigger_ports_.empty()) return true;  // no trigger input connected: it ends at once
+  // The end of a stream first: a closed queue's size is then final.
+  bool any = false, all = true, any_drained = false, all_drained = true;
+  for (int p : trigger_ports_) {
+    const EdgeQueue* q = inputs[p];
+    const bool closed = q->closed();
+    const bool has = q->size() > 0;
+    any |= has;
+    all &= has;
+    any_drained |= closed && !has;
+    all_drained &= closed && !has;
+  }
+  if (trigger_ports_.size() == 1 || spec.sync_policy() == SyncPolicy::Any) return any || all_drained;
+  return all || any_drained;  // exact / approximate: a complete set, or one stream has ended
+}
+
+NodeRunner::Inputs NodeRunner::collect() {
+  init_ports();
   auto& in = ctx_.in_;
   Packet x;
   for (int p : latest_ports_)

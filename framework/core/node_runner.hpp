@@ -35,7 +35,7 @@ struct RunShared {
   int workers = 0;                    ///< RunOptions::workers
   std::vector<std::string> thread_names;  ///< real-time: per worker index, for traces
   std::mutex wakers_mutex;
-  std::vector<Notifier*> wakers;      ///< every worker's notifier, woken on stop and abort
+  std::vector<Wake*> wakers;  ///< every thread group's notifier and the pool, woken on stop and abort
   std::vector<EdgeQueue*> queues;     ///< woken on abort, so that blocked producers give up
 
   std::mutex error_mutex;
@@ -61,11 +61,15 @@ class NodeRunner {
   bool is_source = false;
   std::atomic<bool> done{false};  ///< will never run again; outputs closed
   int thread = 0;     ///< worker index, for traces (a pool node: the worker of its last call)
-  /// Pool nodes: a worker holds the node while it fires it, so process() never runs twice at
-  /// once; and the node's pushes never wait (it fires only when outputs_have_room()).
-  std::atomic<bool> claimed{false};
+  /// Pool nodes' pushes never wait: the pool fires a node only when outputs_have_room().
   bool may_block = true;
   bool outputs_have_room() const;
+  /// Sorts the connected inputs into trigger and latest() ports; once the queues are connected
+  /// and before the threads start (collect() does it when nobody did).
+  void init_ports();
+  /// From any thread, without locks: false only when try_fire() would find nothing to do (no
+  /// message, no complete set, no end of stream). The pool queues a node when this is true.
+  bool may_fire() const;
 
   Spec& spec;      ///< this run's declaration (its bound fields point into gn.node)
   LatencyHistogram durations;  ///< process() times, under stats_mutex
@@ -107,6 +111,7 @@ class NodeRunner {
   Params current_;  ///< values the node runs with now, under param_mutex_
   std::vector<std::pair<std::string, ParamValue>> pending_;
   std::atomic<bool> has_pending_{false};
+  bool ports_ready_ = false;
   std::vector<int> trigger_ports_, latest_ports_;
   std::vector<Packet> latest_;
   std::vector<Packet> heads_;

@@ -1,5 +1,8 @@
-// Notifier: wakes a waiting thread. Spins briefly (yielding) before sleeping on a futex, so
-// that a hop between two busy threads costs a cache-line transfer, not a kernel wake-up.
+// Wake: what a queue calls when its state changes (a message or the end of the stream for its
+// consumer, room for its producer): a thread's Notifier, or a pool node's entry in the worker
+// pool's ready queue. Notifier: wakes a waiting thread. Spins briefly (yielding) before
+// sleeping on a futex, so that a hop between two busy threads costs a cache-line transfer, not
+// a kernel wake-up.
 #pragma once
 
 #include <linux/futex.h>
@@ -16,8 +19,19 @@
 
 namespace tether::detail {
 
-class Notifier {
+class Wake {
  public:
+  virtual void wake() = 0;
+
+ protected:
+  ~Wake() = default;
+};
+
+/// The threads that wait on one Notifier (a source's, a named thread's) all take every change:
+/// notify() wakes them all.
+class Notifier final : public Wake {
+ public:
+  void wake() override { notify(); }
   uint32_t epoch() const { return epoch_.load(std::memory_order_seq_cst); }
 
   void notify() {

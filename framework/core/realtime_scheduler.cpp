@@ -1,11 +1,34 @@
+#include <algorithm>
 #include <map>
 #include <string>
 #include <system_error>
 #include <thread>
 
+#include "ready_queue.hpp"
 #include "schedulers.hpp"
 
 namespace tether::detail {
+
+PoolCounters& pool_counters() {
+  static PoolCounters counters;
+  return counters;
+}
+
+namespace {
+std::atomic<int64_t> g_idle_timeout_ns{100'000'000};
+}  // namespace
+
+void set_pool_idle_timeout_ns(int64_t ns) { g_idle_timeout_ns.store(ns); }
+
+std::vector<int> sink_distance(const Graph& graph) {
+  std::vector<std::vector<int>> next(graph.nodes.size());
+  for (const auto& e : graph.edges)
+    if (!e.desc.delayed) next[e.from].push_back(e.to);
+  std::vector<int> d(graph.nodes.size(), 0);
+  for (auto it = graph.topo_order.rbegin(); it != graph.topo_order.rend(); ++it)
+    for (int to : next[*it]) d[*it] = std::max(d[*it], d[to] + 1);
+  return d;
+}
 
 namespace {
 
@@ -31,39 +54,153 @@ bool fire_owned(NodeRunner* r, RunShared& shared) {
   return did;
 }
 
-// The same in the pool: only a node whose blocking outputs have room (so that its pushes
-// never wait on a consumer that may need this very worker), held by one worker at a time.
-bool fire_pooled(NodeRunner* r, RunShared& shared, int tid, bool& busy_elsewhere) {
-  if (!r->outputs_have_room()) return false;
-  if (r->claimed.exchange(true, std::memory_order_acquire)) {
-    busy_elsewhere = true;
-    return false;
-  }
-  r->thread = tid;
-  bool did = false;
-  for (int k = 0; k < 64 && !shared.abort.load(std::memory_order_relaxed) &&
-                  r->outputs_have_room() && r->try_fire();
-       ++k)
-    did = true;
-  r->claimed.store(false, std::memory_order_release);
-  return did;
-}
-
-void worker_loop(const Group& g, int tid, Notifier& wake, RunShared& shared) {
+// A thread of its own or a named thread: it looks at each of its few nodes on every change.
+void thread_loop(const Group& g, Notifier& wake, RunShared& shared) {
   for (;;) {
     if (shared.abort.load(std::memory_order_relaxed)) return;
     uint32_t seen = wake.epoch();
     bool did = false, all_done = true;
     for (NodeRunner* r : g.nodes) {
       if (r->done) continue;
-      bool busy_elsewhere = false;
-      did |= g.pool ? fire_pooled(r, shared, tid, busy_elsewhere) : fire_owned(r, shared);
-      if (!r->done || busy_elsewhere) all_done = false;
+      did |= fire_owned(r, shared);
+      if (!r->done) all_done = false;
     }
     if (all_done) return;
     if (!did) wake.wait(seen, shared.spin_ns, 100'000'000);
   }
 }
+
+// The worker pool. A node's queues call its Slot (a Wake) on every change that may let it
+// fire: a message or an end of stream on an input, room on a blocking output. A node that can
+// fire then goes on the ready queue, once, and the push wakes one idle worker; a worker takes
+// the node nearest the sinks, fires it (a bounded batch) and puts it back if it can still fire.
+// A node that cannot fire is never looked at, however many the pool holds.
+//
+// A node's state: Idle -> Queued (schedule(): it can fire) -> Running (a worker took it) ->
+// Idle, or Rerun when a queue changed while it ran (the worker then looks again), or Done.
+// Only the worker that took a node fires it, so process() never runs twice at once.
+class WorkerPool final : public Wake {
+ public:
+  WorkerPool(const std::vector<NodeRunner*>& nodes, const Graph& graph, RunShared& shared)
+      : shared_(shared), remaining_(nodes.size()) {
+    const std::vector<int> rank = sink_distance(graph);
+    std::vector<int> order(graph.nodes.size(), 0);
+    for (size_t k = 0; k < graph.topo_order.size(); ++k)
+      order[graph.topo_order[k]] = static_cast<int>(k);
+    for (NodeRunner* r : nodes) {
+      auto s = std::make_unique<Slot>();
+      s->pool = this;
+      s->r = r;
+      s->item = {rank[r->index], order[r->index], static_cast<int>(slots_.size())};
+      slots_.push_back(std::move(s));
+    }
+  }
+
+  /// The queues of each node call its slot; its pushes never wait (it fires only with room).
+  void connect() {
+    for (auto& s : slots_) {
+      s->r->may_block = false;
+      for (EdgeQueue* q : s->r->inputs)
+        if (q) q->consumer = s.get();
+      for (auto& port : s->r->outputs)
+        for (EdgeQueue* q : port) q->producer = s.get();
+    }
+  }
+
+  /// Before the workers start: the nodes that can fire already (no trigger input connected).
+  void queue_ready() {
+    for (auto& s : slots_) schedule(*s);
+  }
+
+  void work(int tid) {
+    ReadyQueue::Item item;
+    for (;;) {
+      const uint32_t seen = queue_.epoch();  // before the looks below: see ReadyQueue::wait
+      if (shared_.abort.load(std::memory_order_seq_cst) ||
+          remaining_.load(std::memory_order_seq_cst) == 0)
+        return;
+      if (queue_.try_pop(item)) {
+        fire(*slots_[item.id], tid);
+        continue;
+      }
+      queue_.wait(seen, shared_.spin_ns, g_idle_timeout_ns.load(std::memory_order_relaxed));
+    }
+  }
+
+  /// A stop request or an abort (RunShared::wake_all): every worker looks again.
+  void wake() override { queue_.wake_all(); }
+
+  uint64_t wakes() const { return queue_.wakes(); }
+
+ private:
+  enum State : uint8_t { Idle, Queued, Running, Rerun, Done };
+
+  struct Slot final : Wake {
+    WorkerPool* pool = nullptr;
+    NodeRunner* r = nullptr;
+    ReadyQueue::Item item;
+    std::atomic<uint8_t> state{Idle};
+    void wake() override { pool->schedule(*this); }
+  };
+
+  static bool can_fire(const NodeRunner& r) { return r.outputs_have_room() && r.may_fire(); }
+
+  // Called after a change to one of the node's queues, from the thread that made it.
+  void schedule(Slot& s) {
+    // Between the caller's change and its look at the node: of two producers of one join that
+    // each push the last message of a set, at least one sees the other's (the store-buffer
+    // case), so the set is never left unseen.
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    uint8_t st = s.state.load(std::memory_order_seq_cst);
+    for (;;) {
+      if (st == Idle) {
+        if (!can_fire(*s.r)) return;  // whoever changes that next calls schedule() again
+        if (s.state.compare_exchange_weak(st, Queued, std::memory_order_seq_cst)) {
+          pool_counters().pushes.fetch_add(1, std::memory_order_relaxed);
+          queue_.push(s.item);
+          return;
+        }
+      } else if (st == Running) {
+        if (s.state.compare_exchange_weak(st, Rerun, std::memory_order_seq_cst)) return;
+      } else {
+        return;  // Queued or Rerun: a worker will look; Done: never again
+      }
+    }
+  }
+
+  void fire(Slot& s, int tid) {
+    pool_counters().pops.fetch_add(1, std::memory_order_relaxed);
+    s.state.store(Running, std::memory_order_seq_cst);
+    NodeRunner* r = s.r;
+    r->thread = tid;
+    bool batch_full = false;
+    for (int k = 0; !shared_.abort.load(std::memory_order_relaxed) && r->outputs_have_room() &&
+                    r->try_fire();
+         ++k) {
+      if (k == 63) {  // a bounded batch, so that a busy node does not keep a worker to itself
+        batch_full = true;
+        break;
+      }
+    }
+    if (r->done) {
+      s.state.store(Done, std::memory_order_seq_cst);
+      if (remaining_.fetch_sub(1, std::memory_order_seq_cst) == 1) queue_.wake_all();
+      return;
+    }
+    uint8_t st = Running;
+    if (!batch_full && s.state.compare_exchange_strong(st, Idle, std::memory_order_seq_cst))
+      return;  // it found nothing more to do, and nothing changed since it looked
+    // A queue changed while it ran, or its batch is over: back on the queue if it can still
+    // fire, behind what is nearer the sinks.
+    s.state.store(Idle, std::memory_order_seq_cst);
+    schedule(s);
+  }
+
+  RunShared& shared_;
+  std::vector<std::unique_ptr<Slot>> slots_;
+  ReadyQueue queue_;
+  std::atomic<size_t> remaining_;  ///< nodes not Done; the workers end at 0
+};
 
 std::vector<Group> make_groups(Runners& runners, int workers) {
   std::vector<Group> groups;
@@ -88,7 +225,7 @@ std::vector<Group> make_groups(Runners& runners, int workers) {
   }
   if (!pool.nodes.empty()) {
     int n = workers > 0 ? workers : static_cast<int>(std::thread::hardware_concurrency());
-    // No more workers than nodes: an extra one would only spin.
+    // No more workers than nodes: an extra one would only wait.
     pool.threads = std::max(1, std::min(n, static_cast<int>(pool.nodes.size())));
     pool.name = "pool";
     groups.push_back(std::move(pool));
@@ -98,9 +235,11 @@ std::vector<Group> make_groups(Runners& runners, int workers) {
 
 }  // namespace
 
-void run_realtime(Runners& runners, RunShared& shared) {
+void run_realtime(Runners& runners, RunShared& shared, const Graph& graph) {
+  for (auto& r : runners) r->init_ports();  // may_fire() reads them from other threads
   const std::vector<Group> groups = make_groups(runners, shared.workers);
-  std::vector<std::unique_ptr<Notifier>> wakers;
+  std::vector<std::unique_ptr<Notifier>> notifiers(groups.size());
+  std::unique_ptr<WorkerPool> pool;
   struct Thread {
     size_t group;
     int tid;
@@ -108,10 +247,17 @@ void run_realtime(Runners& runners, RunShared& shared) {
   std::vector<Thread> plan;
   shared.thread_names.assign(1, "main");
   for (size_t g = 0; g < groups.size(); ++g) {
-    wakers.push_back(std::make_unique<Notifier>());
+    Wake* waker = nullptr;
+    if (groups[g].pool) {
+      pool = std::make_unique<WorkerPool>(groups[g].nodes, graph, shared);
+      waker = pool.get();
+    } else {
+      notifiers[g] = std::make_unique<Notifier>();
+      waker = notifiers[g].get();
+    }
     {
       std::lock_guard<std::mutex> lock(shared.wakers_mutex);
-      shared.wakers.push_back(wakers.back().get());
+      shared.wakers.push_back(waker);
     }
     const int first_tid = static_cast<int>(shared.thread_names.size());
     for (int k = 0; k < groups[g].threads; ++k) {
@@ -121,20 +267,24 @@ void run_realtime(Runners& runners, RunShared& shared) {
     }
     for (NodeRunner* r : groups[g].nodes) {
       r->thread = first_tid;
-      r->may_block = !groups[g].pool;
-      for (EdgeQueue* q : r->inputs)
-        if (q) q->consumer = wakers.back().get();
-      if (groups[g].pool)
-        for (auto& port : r->outputs)
-          for (EdgeQueue* q : port) q->producer = wakers.back().get();
+      if (!groups[g].pool)
+        for (EdgeQueue* q : r->inputs)
+          if (q) q->consumer = waker;
     }
+  }
+  if (pool) {
+    pool->connect();
+    pool->queue_ready();
   }
   std::vector<std::thread> threads;
   for (size_t i = 0; i < plan.size(); ++i) {
     const Group& g = groups[plan[i].group];
     try {
-      threads.emplace_back(worker_loop, std::cref(g), plan[i].tid,
-                           std::ref(*wakers[plan[i].group]), std::ref(shared));
+      if (g.pool)
+        threads.emplace_back([&pool, tid = plan[i].tid] { pool->work(tid); });
+      else
+        threads.emplace_back(thread_loop, std::cref(g), std::ref(*notifiers[plan[i].group]),
+                             std::ref(shared));
     } catch (const std::system_error& e) {
       // Out of threads (a process or memory limit): end the threads that started, cleanly.
       shared.fail(g.nodes.front()->gn.desc.name,
@@ -147,8 +297,16 @@ void run_realtime(Runners& runners, RunShared& shared) {
     }
   }
   for (auto& t : threads) t.join();
+  if (pool) pool_counters().wakes.fetch_add(pool->wakes(), std::memory_order_relaxed);
   std::lock_guard<std::mutex> lock(shared.wakers_mutex);
   shared.wakers.clear();
+  // The queues outlive this call (statistics): nothing may call into the pool now.
+  for (auto& r : runners)
+    for (EdgeQueue* q : r->inputs)
+      if (q) q->consumer = nullptr;
+  for (auto& r : runners)
+    for (auto& port : r->outputs)
+      for (EdgeQueue* q : port) q->producer = nullptr;
 }
 
 }  // namespace tether::detail

@@ -301,7 +301,7 @@ void RunSession::run() {
     while (round()) {
     }
   } else {
-    run_realtime(runners_, shared_);
+    run_realtime(runners_, shared_, graph_);
   }
   interrupted_ = supervisor->interrupted();
 }
