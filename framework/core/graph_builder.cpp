@@ -286,7 +286,19 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
                       a.desc.name + "' (plugin '" + a.desc.plugin + "'); connect an output of " +
                       "type " + want + " or put a converting node between them");
     }
+    for (const auto& gn : g->nodes) {
+      const auto& check = gn.spec.input_types_check();
+      if (!check) continue;
+      std::string err;
+      try {
+        err = check(gn.input_types);
+      } catch (const std::exception& e) {
+        err = e.what();
+      }
+      if (!err.empty()) diags.error(gn.desc.where, "node '" + gn.desc.name + "': " + err);
+    }
   }
+
 
   if (diags.items().size() != errors_before) return nullptr;
   return g;

@@ -299,6 +299,10 @@ namespace tether {
 
 void Context::emit(int output, Packet p) { runner_->emit(output, std::move(p)); }
 bool Context::stopping() const { return runner_->stopping(); }
+void Context::count(const std::string& what, uint64_t n) {
+  std::lock_guard<std::mutex> lock(runner_->stats_mutex);
+  runner_->counters[what] += n;
+}
 void Context::sleep_until(int64_t steady_ns) {
   if (!deterministic_) runner_->sleep_until(steady_ns);
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -75,6 +76,7 @@ class NodeRunner {
   LatencyHistogram durations;  ///< process() times, under stats_mutex
   LatencyHistogram latency;    ///< sinks, real-time: source's send to process(), under stats_mutex
   mutable std::mutex stats_mutex;  ///< Runtime::live_stats reads the histograms during a run
+  std::map<std::string, uint64_t> counters;  ///< Context::count, under stats_mutex
   bool measure_latency = false;
   std::vector<TraceEvent> trace;
   std::atomic<int64_t> busy_since{0};  ///< inside process() since (0: not)

@@ -29,6 +29,14 @@ std::string RunResult::stats_table() const {
     s += "(steady clock, from the source's send of each message to the sink's process(); "
          "message stamps play no part)\n";
   }
+  bool any_counter = false;
+  for (const auto& n : nodes) any_counter |= !n.counters.empty();
+  if (any_counter) {
+    s += fmt::format("\n{:<24} {:<32} {:>10}\n", "node", "counter", "count");
+    for (const auto& n : nodes)
+      for (const auto& [what, count] : n.counters)
+        s += fmt::format("{:<24} {:<32} {:>10}\n", n.name, what, count);
+  }
   s += fmt::format("\nwall time {:.3f} s\n", wall_s);
   return s;
 }

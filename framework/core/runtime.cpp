@@ -131,6 +131,7 @@ NodeStats node_stats(const NodeRunner& r) {
     s.latency_p99_us = r.latency.quantile(0.99) / 1e3;
     s.latency_max_us = r.latency.max() / 1e3;
   }
+  s.counters = r.counters;
   return s;
 }
 

@@ -83,6 +83,9 @@ class Context {
   /// in deterministic runs.
   void sleep_until(int64_t steady_ns);
   const std::string& node_name() const { return name_; }
+  /// Adds `n` to this node's counter `what` ("dropped_samples", ...), reported with the run's
+  /// statistics (`tether run --stats`, NodeStats::counters). Any thread of the node.
+  void count(const std::string& what, uint64_t n = 1);
 
  private:
   friend class detail::NodeRunner;

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -45,6 +46,8 @@ struct NodeStats {
   /// holds in simulated and replayed runs too. `latency_samples` 0: not measured.
   uint64_t latency_samples = 0;
   double latency_p50_us = 0, latency_p99_us = 0, latency_max_us = 0;
+  /// What the node counted with Context::count (samples dropped, ...), by name.
+  std::map<std::string, uint64_t> counters;
 };
 
 struct EdgeStats {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -126,6 +127,25 @@ class Spec {
     return Output<T>{static_cast<int>(outputs_.size()) - 1};
   }
 
+  /// An output whose type is named at declare time, by a parameter (a ROS 2 subscriber's
+  /// `type`): `type` is a registered message type name; the node sends packets of that type
+  /// (Context::forward with packets made by the MessageRegistry's codecs).
+  Output<Any> output_of_type(std::string name, std::string type, std::string doc) {
+    check_new_port(outputs_, name, "output");
+    PortSpec p{std::move(name), std::move(type), std::move(doc)};
+    p.is_input = false;
+    outputs_.push_back(std::move(p));
+    return Output<Any>{static_cast<int>(outputs_.size()) - 1};
+  }
+
+  /// A check of the types that reach the inputs, run once the graph's edges are known (a
+  /// node that takes Any but can only handle some types: a ROS 2 publisher takes the types
+  /// with a ROS 2 form). `check` gets each input's type ("" when unconnected) and returns ""
+  /// or what is wrong, which becomes a graph error at the node ("node 'x': ...").
+  using InputTypesCheck = std::function<std::string(const std::vector<std::string>& types)>;
+  void check_input_types(InputTypesCheck check) { input_check_ = std::move(check); }
+  const InputTypesCheck& input_types_check() const { return input_check_; }
+
   /// An output that carries whatever type arrives on `in` (pass-through, delay, recorder tap).
   template <class T>
   Output<Any> output_like(const Input<T>& in, std::string name, std::string doc) {
@@ -205,6 +225,7 @@ class Spec {
   SyncPolicy sync_ = SyncPolicy::Exact;
   int64_t tolerance_ns_ = 0;
   bool own_thread_ = false;
+  InputTypesCheck input_check_;
 };
 
 template <>
