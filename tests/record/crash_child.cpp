@@ -1,7 +1,11 @@
 // Child process for the crash-safety tests: records until the parent kills or interrupts it.
-//   record_crash_child writer PATH   McapWriter alone, one Target message per millisecond
-//   record_crash_child graph PATH    a real-time graph: paced Target source -> mcap_recorder,
-//                                    with SIGINT/SIGTERM handlers (exit 130 when interrupted)
+//   record_crash_child writer PATH   McapWriter alone, unchunked and flushed per message
+//                                    (flush: true), one Target message per millisecond
+//   record_crash_child chunked PATH COMPRESSION   McapWriter alone, chunked (16 KiB chunks),
+//                                    printing "on_disk N" each time a chunk is handed to the OS
+//   record_crash_child graph PATH [flush]   a real-time graph: paced Target source ->
+//                                    mcap_recorder (chunked, or flush: true), with SIGINT/SIGTERM
+//                                    handlers (exit 130 when interrupted)
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -48,14 +52,19 @@ class PacedTargets : public tether::Node {
 TETHER_PLUGIN(PacedTargets, "rt_paced_targets")
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s writer|graph PATH\n", argv[0]);
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s writer|chunked|graph PATH [COMPRESSION|flush]\n", argv[0]);
     return 2;
   }
-  const std::string mode = argv[1], path = argv[2];
+  const std::string mode = argv[1], path = argv[2], extra = argc > 3 ? argv[3] : "";
   using namespace tether::record;
-  if (mode == "writer") {
-    McapWriter w(path);
+  if (mode == "writer" || mode == "chunked") {
+    McapWriterOptions o;
+    o.flush_each_message = mode == "writer";
+    if (!extra.empty()) o.compression = extra;
+    o.chunk_size = 16 * 1024;
+    McapWriter w(path, o);
+    uint64_t reported = 0;
     const ChannelEncoding e = channel_encoding("Target", {});
     const uint16_t c = w.add_channel(w.add_schema(e.schema_name, e.schema_encoding, e.schema_text),
                                      "/target", "json", {{"tether_type", "Target"}});
@@ -67,13 +76,19 @@ int main(int argc, char** argv) {
                       encode_packet(tether::Packet::of<tether::Target>(
                                         std::make_shared<const tether::Target>(t), stamp),
                                     {}));
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      if (mode == "chunked" && w.messages_on_disk() != reported) {
+        reported = w.messages_on_disk();
+        std::printf("on_disk %llu\n", static_cast<unsigned long long>(reported));
+        std::fflush(stdout);
+      }
+      if (mode == "writer" || i % 8 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
   tether::GraphDesc g;
   g.add_node("src", "rt_paced_targets");
   g.add_node("rec", "mcap_recorder").params["path"] = tether::ConfigValue(path);
   g.nodes.back().params["topics"] = tether::ConfigValue("/target");
+  if (extra == "flush") g.nodes.back().params["flush"] = tether::ConfigValue(true);
   g.add_edge("src.target", "rec.in0");
   return tether_test::run_interruptible(g, tether::RunOptions{}, TETHER_PLUGIN_DIR);
 }

@@ -1,11 +1,14 @@
-// Crash safety: a recording process killed with SIGKILL leaves every message written before the
-// kill readable; one interrupted with SIGINT closes its log completely.
+// Crash safety: a recording process killed with SIGKILL leaves readable every message it handed
+// to the OS -- each one with flush: true, those of every finished chunk otherwise (the open
+// chunk is lost); one interrupted with SIGINT closes its log completely.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <fcntl.h>
 #include <thread>
 
 #include "mcap_reader.hpp"
@@ -18,10 +21,17 @@ namespace {
 
 const std::string kChild = std::string(TETHER_BINARY_DIR) + "/tests/record_crash_child";
 
-pid_t spawn(const std::string& mode, const std::string& path) {
+// `out_fd`: where the child's stdout goes (-1: this process's).
+pid_t spawn(const std::string& mode, const std::string& path, const std::string& extra = "",
+            int out_fd = -1) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::execl(kChild.c_str(), kChild.c_str(), mode.c_str(), path.c_str(), static_cast<char*>(nullptr));
+    if (out_fd >= 0) ::dup2(out_fd, 1);
+    if (extra.empty())
+      ::execl(kChild.c_str(), kChild.c_str(), mode.c_str(), path.c_str(), static_cast<char*>(nullptr));
+    else
+      ::execl(kChild.c_str(), kChild.c_str(), mode.c_str(), path.c_str(), extra.c_str(),
+              static_cast<char*>(nullptr));
     ::_exit(127);
   }
   return pid;
@@ -103,6 +113,59 @@ TEST(CrashSafety, GraphInterruptedWithSigintClosesItsLog) {
   EXPECT_EQ(WEXITSTATUS(status), 130);  // interrupted, not failed
   McapReader r(path);
   EXPECT_TRUE(r.status().complete) << r.status().problem;
+  EXPECT_GE(r.messages().size(), seen);
+  expect_intact_targets(r);
+}
+
+// Chunked (the recorder's default): the child reports each time a chunk reached the OS; after
+// the kill every message of those chunks reads back, in order, and the log is cut short, not
+// damaged. In each compression.
+class CrashChunked : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CrashChunked, WriterKilledWithSigkillKeepsEveryFinishedChunk) {
+  const std::string path = rtest::temp_path("killed_chunked_" + GetParam() + ".mcap");
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t pid = spawn("chunked", path, GetParam(), fds[1]);
+  ASSERT_GT(pid, 0);
+  ::close(fds[1]);
+  FILE* out = ::fdopen(fds[0], "r");
+  ASSERT_NE(out, nullptr);
+  // Wait for three chunks, then kill at once.
+  unsigned long long on_disk = 0, reports = 0;
+  while (reports < 3 && std::fscanf(out, "on_disk %llu\n", &on_disk) == 1) ++reports;
+  ::kill(pid, SIGKILL);
+  const int status = wait_exit(pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
+  // What the child reported before it died (a report may still be in the pipe).
+  while (std::fscanf(out, "on_disk %llu\n", &on_disk) == 1) ++reports;
+  std::fclose(out);
+  ASSERT_GE(reports, 3u);
+  ASSERT_GT(on_disk, 0u);
+
+  McapReader r(path);
+  EXPECT_FALSE(r.status().complete);
+  EXPECT_FALSE(r.status().damaged) << r.status().problem;
+  EXPECT_GE(r.messages().size(), on_disk) << r.status().describe(r.messages().size());
+  EXPECT_EQ(r.status().intact_messages, r.messages().size());  // every chunk's CRC matched
+  const std::string want = GetParam() == "none" ? "none" : GetParam();
+  EXPECT_GE(r.chunk_compressions().count(want) ? r.chunk_compressions().at(want) : 0, reports);
+  expect_intact_targets(r);
+}
+
+INSTANTIATE_TEST_SUITE_P(Compressions, CrashChunked, ::testing::Values("none", "lz4", "zstd"));
+
+TEST(CrashSafety, GraphWithFlushKilledWithSigkillKeepsEveryMessageRecordedBefore) {
+  const std::string path = rtest::temp_path("killed_graph_flush.mcap");
+  const pid_t pid = spawn("graph", path, "flush");
+  ASSERT_GT(pid, 0);
+  const size_t seen = wait_for_messages(path, 20, pid);
+  ::kill(pid, SIGKILL);
+  wait_exit(pid);
+  ASSERT_GE(seen, 20u);
+  McapReader r(path);
+  EXPECT_FALSE(r.status().complete);
+  EXPECT_TRUE(r.chunk_compressions().empty());  // unchunked, as before chunks
   EXPECT_GE(r.messages().size(), seen);
   expect_intact_targets(r);
 }

@@ -30,9 +30,16 @@ struct Written {
   uint64_t end_offset;  // file size once this message was written
 };
 
-// A small log: two schemas, three channels, 12 messages of various sizes (one empty).
+// Unchunked, flushed per message (flush: true): each record reaches the file as it is written.
+McapWriterOptions unchunked() {
+  McapWriterOptions o;
+  o.flush_each_message = true;
+  return o;
+}
+
+// A small unchunked log: two schemas, three channels, 12 messages of various sizes (one empty).
 std::vector<Written> write_small_log(const std::string& path) {
-  McapWriter w(path);
+  McapWriter w(path, unchunked());
   const uint16_t s1 = w.add_schema("tether.Target", "jsonschema", R"({"type":"object"})");
   const uint16_t s2 = w.add_schema("foxglove.CompressedImage", "jsonschema", R"({"title":"x"})");
   EXPECT_EQ(w.add_schema("tether.Target", "jsonschema", R"({"type":"object"})"), s1);
@@ -164,7 +171,7 @@ TEST(McapReader, MissingFooterFromAnUnclosedWriterStillReadsEveryMessage) {
   const std::string path = temp_path("unclosed.mcap");
   std::string bytes;
   {
-    McapWriter w(path);
+    McapWriter w(path, unchunked());
     const uint16_t c = w.add_channel(0, "/x", "json");
     for (int i = 0; i < 5; ++i) w.write_message(c, i, i, i, "{}");
     bytes = slurp(path);  // what a kill at this point leaves: flushed, no summary

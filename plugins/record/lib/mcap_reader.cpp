@@ -128,7 +128,7 @@ std::string decompress(const std::string& compression, const char* src, uint64_t
 // Records read whole into memory; every other kind is streamed through the CRC.
 bool read_whole(uint8_t op) {
   return op == kHeader || op == kSchema || op == kChannel || op == kChunk || op == kDataEnd ||
-         op == kFooter;
+         op == kFooter || op == kMetadata;
 }
 
 constexpr size_t kMessageHeader = 2 + 4 + 8 + 8;  // channel, sequence, log and publish time
@@ -343,6 +343,7 @@ bool McapReader::parse_chunk(const std::string& body, uint64_t record_offset) {
   }
   for (auto& [id, s] : schemas) schemas_[id] = std::move(s);
   for (auto& [id, c] : channels) channels_[id] = std::move(c);
+  ++chunk_counts_[compression.empty() ? "none" : compression];
   messages_.insert(messages_.end(), messages.begin(), messages.end());
   if (buffer >= 0) {
     CompressedChunk c;
@@ -540,6 +541,13 @@ void McapReader::scan_records() {
           const bool checked = parse_chunk(body, record_start);
           if (!checked) prefix_verified_ = false;
           if (prefix_verified_) verified_messages_ = messages_.size();
+          break;
+        }
+        case kMetadata: {
+          McapMetadata m;
+          m.name = r.str("metadata.name");
+          m.entries = r.string_map("metadata.metadata");
+          if (!in_summary) metadata_.push_back(std::move(m));
           break;
         }
         case kDataEnd: {

@@ -34,6 +34,12 @@ struct McapChannel {
   std::map<std::string, std::string> metadata;  ///< tether writes "tether_type" (Target, Image...)
 };
 
+/// A Metadata record: rosbag2 writes "rosbag2" {serialized_metadata, ros_distro}.
+struct McapMetadata {
+  std::string name;
+  std::map<std::string, std::string> entries;
+};
+
 /// Where one message lies in the file; its bytes are read on demand.
 struct McapMessageRef {
   uint16_t channel_id = 0;
@@ -50,7 +56,8 @@ struct McapMessageRef {
 /// first, then against these limits; a record beyond them stops the scan as a corrupt record
 /// (kind and byte offset named) instead of allocating what a damaged length field asks for.
 struct McapLimits {
-  /// Largest record body read into memory (Header, Schema, Channel, Chunk, DataEnd, Footer)
+  /// Largest record body read into memory (Header, Schema, Channel, Chunk, Metadata, DataEnd,
+  /// Footer)
   /// and largest message payload `read_data` returns. Message, index, attachment and unknown
   /// records are streamed through the CRC and never held whole.
   static constexpr uint64_t kMaxRecordBytes = uint64_t{1} << 30;  // 1 GiB
@@ -98,6 +105,10 @@ class McapReader {
   const std::map<uint16_t, McapSchema>& schemas() const { return schemas_; }
   const std::map<uint16_t, McapChannel>& channels() const { return channels_; }
   const std::vector<McapMessageRef>& messages() const { return messages_; }
+  /// Metadata records of the data section, in file order.
+  const std::vector<McapMetadata>& metadata() const { return metadata_; }
+  /// Chunks read, by compression ("none", "zstd", "lz4"); empty for an unchunked log.
+  const std::map<std::string, uint64_t>& chunk_compressions() const { return chunk_counts_; }
   /// The messages of one channel in log-time order (file order for equal stamps).
   std::vector<McapMessageRef> messages_of(const McapChannel& channel) const;
   /// Same, among the first status().intact_messages messages of the file only.
@@ -131,11 +142,13 @@ class McapReader {
   std::map<uint16_t, McapSchema> schemas_;
   std::map<uint16_t, McapChannel> channels_;
   std::vector<McapMessageRef> messages_;
+  std::vector<McapMetadata> metadata_;
+  std::map<std::string, uint64_t> chunk_counts_;
   McapStatus status_;
   size_t verified_messages_ = 0;  // leading messages inside chunks whose CRC matched
   bool prefix_verified_ = true;   // no message without a matching chunk CRC seen yet
   mutable std::ifstream file_;
-  std::vector<CompressedChunk> chunks_;  // compressed chunks (none in tether's logs)
+  std::vector<CompressedChunk> chunks_;  // compressed chunks
   mutable std::vector<std::pair<size_t, std::string>> chunk_cache_;  // most recent last
 };
 
