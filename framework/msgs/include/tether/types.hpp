@@ -122,6 +122,8 @@ struct Path2D {
 
 }  // namespace tether
 
+/// Camera intrinsics on their own stream (a ROS 2 camera_info topic, sensor_msgs/msg/CameraInfo).
+TETHER_MESSAGE_TYPE(tether::CameraInfo, "CameraInfo")
 TETHER_MESSAGE_TYPE(tether::Image, "Image")
 TETHER_MESSAGE_TYPE(tether::StereoPair, "StereoPair")
 TETHER_MESSAGE_TYPE(tether::DepthImage, "DepthImage")
