@@ -61,6 +61,20 @@ void BenchRelay::process(Context& ctx) {
   ctx.forward(out_, p.restamped(t, p.seq));
 }
 
+void BenchIdle::declare(Spec& s) {
+  s.doc("Benchmark idle source: sends nothing; ends when the chain's sink has everything.");
+  out_ = s.output<Any>("out", "nothing, ever");
+  s.param("until_received", 1, "end once the sink has this many messages").min(1);
+}
+
+void BenchIdle::start(const Params& p) { until_ = p.get<int64_t>("until_received"); }
+
+void BenchIdle::process(Context& ctx) {
+  // Looks every millisecond: its own thread, asleep, costs the chain nothing.
+  if (chain_probe().received.load(std::memory_order_acquire) >= until_) ctx.finish();
+  else ctx.sleep_until(now_ns() + 1'000'000);
+}
+
 void BenchSink::declare(Spec& s) {
   s.doc("Benchmark sink: records hop latency and counts arrivals.");
   in_ = s.input<Any>("in", "any message");
@@ -79,3 +93,4 @@ void BenchSink::process(Context& ctx) {
 TETHER_PLUGIN(tether::bench::BenchSource, "bench_source")
 TETHER_PLUGIN(tether::bench::BenchRelay, "bench_relay")
 TETHER_PLUGIN(tether::bench::BenchSink, "bench_sink")
+TETHER_PLUGIN(tether::bench::BenchIdle, "bench_idle")

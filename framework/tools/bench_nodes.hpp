@@ -44,6 +44,19 @@ class BenchRelay : public Node {
   Output<Any> out_;
 };
 
+/// Feeds the idle nodes of `tether bench chain --idle-nodes N`: sends nothing, and ends (which
+/// ends them) once the chain's sink has received `until_received` messages.
+class BenchIdle : public Node {
+ public:
+  void declare(Spec& s) override;
+  void start(const Params& p) override;
+  void process(Context& ctx) override;
+
+ private:
+  Output<Any> out_;
+  uint64_t until_ = 0;
+};
+
 class BenchSink : public BenchRelay {
  public:
   void declare(Spec& s) override;

@@ -1,6 +1,8 @@
 // `tether bench chain`: a source, N pass-through nodes and a sink: in one thread, with every
 // hop between two threads (a thread per node), and on the default worker pool (the source on
-// its own thread, the rest on one worker per core). Prints a JSON line last.
+// its own thread, the rest on one worker per core); with --idle-nodes, the pool's chain again
+// inside a graph of that many more pool nodes that never receive anything. Prints a JSON line
+// last.
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -21,6 +23,8 @@ struct ChainArgs {
   std::string size;  // WxH: image payload
   int64_t latency_messages = 20000;
   int repeats = 5;
+  std::string scheduler = "all";  // all, pool, threads: which real-time runs to measure
+  int idle_nodes = 0;
 };
 
 struct ChainRun {
@@ -41,9 +45,10 @@ double median(std::vector<double> v) {
 }
 
 // workers: RunOptions::workers of a real-time run (-1 a thread per node, 0 the pool); threaded
-// false: the deterministic scheduler.
+// false: the deterministic scheduler. idle: pool nodes beside the chain, fed by a source that
+// sends nothing and ends when the chain's sink has everything.
 ChainRun run_chain(const ChainArgs& a, bool threaded, int64_t messages, int in_flight,
-                   int workers = -1) {
+                   int workers = -1, int idle = 0) {
   GraphDesc desc;
   auto& src = desc.add_node("source", "bench_source");
   src.params["messages"] = tether::ConfigValue(messages);
@@ -67,6 +72,15 @@ ChainRun run_chain(const ChainArgs& a, bool threaded, int64_t messages, int in_f
   }
   desc.add_node("sink", "bench_sink");
   desc.add_edge(prev + ".out", "sink.in").depth = 64;
+  if (idle > 0) {
+    desc.add_node("idle_source", "bench_idle").params["until_received"] =
+        tether::ConfigValue(messages);
+    for (int i = 0; i < idle; ++i) {
+      std::string name = "idle" + std::to_string(i);
+      desc.add_node(name, "bench_relay");
+      desc.add_edge("idle_source.out", name + ".in").depth = 64;
+    }
+  }
 
   Diagnostics d;
   auto g = build_graph(desc, PluginRegistry::global(), d);
@@ -108,25 +122,47 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
   c->add_option("--latency-messages", a->latency_messages,
                 "threaded latency pass: messages sent one in flight at a time")->capture_default_str();
   c->add_option("--repeats", a->repeats, "runs per mode; medians are reported")->capture_default_str()->check(CLI::Range(1, 100));
+  c->add_option("--scheduler", a->scheduler,
+                "real-time runs to measure: all (a thread per node and the pool), pool, threads")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"all", "pool", "threads"}));
+  c->add_option("--idle-nodes", a->idle_nodes,
+                "also run the pool's chain inside a graph of this many idle pool nodes")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   c->callback([a] {
     load_plugins();
-    std::vector<double> inline_rate, threaded_rate, pool_rate;
+    const bool threads = a->scheduler != "pool", pool = a->scheduler != "threads";
+    const int64_t paced_messages = std::min(a->messages, a->latency_messages);
+    std::vector<double> inline_rate, threaded_rate, pool_rate, idle_rate;
     std::vector<int64_t> inline_hops, threaded_hops, pool_hops;
+    // Each repeat runs every mode once, so that a busy spell of the machine hits all of them.
     for (int k = 0; k < a->repeats; ++k) {
       spdlog::info("bench chain: repeat {}/{}", k + 1, a->repeats);
       ChainRun in = run_chain(*a, false, a->messages, 0);
       inline_rate.push_back(in.msgs_per_s);
       inline_hops.insert(inline_hops.end(), in.hops.begin(), in.hops.end());
-      ChainRun flood = run_chain(*a, true, a->messages, 0);
-      threaded_rate.push_back(flood.msgs_per_s);
-      // Latency: one message in flight, so a hop measures the hand-over, not queueing.
-      ChainRun paced = run_chain(*a, true, std::min(a->messages, a->latency_messages), 1);
-      threaded_hops.insert(threaded_hops.end(), paced.hops.begin(), paced.hops.end());
-      ChainRun pool = run_chain(*a, true, a->messages, 0, 0);
-      pool_rate.push_back(pool.msgs_per_s);
-      ChainRun pool_paced = run_chain(*a, true, std::min(a->messages, a->latency_messages), 1, 0);
-      pool_hops.insert(pool_hops.end(), pool_paced.hops.begin(), pool_paced.hops.end());
+      if (threads) {
+        ChainRun flood = run_chain(*a, true, a->messages, 0);
+        threaded_rate.push_back(flood.msgs_per_s);
+        // Latency: one message in flight, so a hop measures the hand-over, not queueing.
+        ChainRun paced = run_chain(*a, true, paced_messages, 1);
+        threaded_hops.insert(threaded_hops.end(), paced.hops.begin(), paced.hops.end());
+      }
+      if (pool) {
+        ChainRun flood = run_chain(*a, true, a->messages, 0, 0);
+        pool_rate.push_back(flood.msgs_per_s);
+        ChainRun paced = run_chain(*a, true, paced_messages, 1, 0);
+        pool_hops.insert(pool_hops.end(), paced.hops.begin(), paced.hops.end());
+        if (a->idle_nodes > 0)
+          idle_rate.push_back(run_chain(*a, true, a->messages, 0, 0, a->idle_nodes).msgs_per_s);
+      }
     }
+    auto range = [](nlohmann::ordered_json& j, const std::string& key,
+                    const std::vector<double>& v) {
+      j[key + "_min"] = *std::min_element(v.begin(), v.end());
+      j[key + "_max"] = *std::max_element(v.begin(), v.end());
+    };
     nlohmann::ordered_json j;
     j["nodes"] = a->nodes;
     j["messages"] = a->messages;
@@ -134,13 +170,29 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
     j["inline_msgs_per_s"] = median(inline_rate);
     j["inline_hop_p50_us"] = percentile_us(inline_hops, 0.5);
     j["inline_hop_p99_us"] = percentile_us(inline_hops, 0.99);
-    j["threaded_msgs_per_s"] = median(threaded_rate);
-    j["threaded_hop_p50_us"] = percentile_us(threaded_hops, 0.5);
-    j["threaded_hop_p99_us"] = percentile_us(threaded_hops, 0.99);
-    j["pool_msgs_per_s"] = median(pool_rate);
-    j["pool_hop_p50_us"] = percentile_us(pool_hops, 0.5);
-    j["pool_hop_p99_us"] = percentile_us(pool_hops, 0.99);
-    j["pool_workers"] = static_cast<int>(std::thread::hardware_concurrency());
+    if (threads) {
+      j["threaded_msgs_per_s"] = median(threaded_rate);
+      j["threaded_hop_p50_us"] = percentile_us(threaded_hops, 0.5);
+      j["threaded_hop_p99_us"] = percentile_us(threaded_hops, 0.99);
+    }
+    if (pool) {
+      j["pool_msgs_per_s"] = median(pool_rate);
+      j["pool_hop_p50_us"] = percentile_us(pool_hops, 0.5);
+      j["pool_hop_p99_us"] = percentile_us(pool_hops, 0.99);
+      j["pool_workers"] = static_cast<int>(std::thread::hardware_concurrency());
+    }
+    j["repeats"] = a->repeats;
+    j["scheduler"] = a->scheduler;
+    range(j, "inline_msgs_per_s", inline_rate);
+    if (threads) range(j, "threaded_msgs_per_s", threaded_rate);
+    if (pool) range(j, "pool_msgs_per_s", pool_rate);
+    if (threads && pool) j["pool_over_threaded"] = median(pool_rate) / median(threaded_rate);
+    if (pool && a->idle_nodes > 0) {
+      j["idle_nodes"] = a->idle_nodes;
+      j["pool_idle_msgs_per_s"] = median(idle_rate);
+      range(j, "pool_idle_msgs_per_s", idle_rate);
+      j["pool_idle_over_pool"] = median(idle_rate) / median(pool_rate);
+    }
     std::cout << j.dump() << std::endl;
   });
 });

@@ -338,7 +338,7 @@ edges:
     const int workers = 1 + runs % 3;
     auto g = make(y);
     bool hung = false;
-    const RunResult r = run_or_hang(*g, workers, std::chrono::seconds(120), hung);
+    const RunResult r = run_or_hang(*g, workers, std::chrono::seconds(60), hung);
     ASSERT_FALSE(hung) << "run " << runs << " on " << workers << " workers never ended";
     ASSERT_TRUE(r.ok) << r.error;
     const auto v = values(*g);
