@@ -113,11 +113,21 @@ std::vector<std::string> MessageRegistry::ros2_types() const {
 
 const MessageType* MessageRegistry::find_by_schema(std::string_view schema) const {
   std::lock_guard lock(mutex_);
+  // A type that names the schema among those it reads wins over one that only writes it
+  // (foxglove.RawImage: Image, which reads every encoding, not DepthImage), whatever the order
+  // the types were registered in.
   for (const auto& t : types_) {
     if (!t.json) continue;
-    if (t.json->schema && t.json->schema({}).name == schema) return &t;
     for (const auto& s : t.json->reads_schemas)
       if (s == schema) return &t;
+  }
+  for (const auto& t : types_) {
+    if (!t.json || !t.json->schema) continue;
+    try {
+      if (t.json->schema({}).name == schema) return &t;
+    } catch (const std::exception&) {
+      // A schema that needs options it was not given names no schema by default.
+    }
   }
   return nullptr;
 }
@@ -143,6 +153,11 @@ bool MessageRegistry::run_registration(const char* what, void (*fn)(MessageRegis
   } catch (const std::exception& e) {
     std::lock_guard lock(mutex_);
     errors_.push_back(fmt::format("message codecs {} failed to register: {}", what, e.what()));
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    errors_.push_back(fmt::format(
+        "message codecs {} failed to register: it threw something that is not a std::exception",
+        what));
   }
   return true;
 }

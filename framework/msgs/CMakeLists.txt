@@ -1,11 +1,30 @@
-# tether_msgs: the message structs the pipelines share (Image, Target, ...). Header-only; it
-# brings in OpenCV's core and Eigen, which the runtime core itself does not need.
-add_library(tether_msgs INTERFACE)
+# tether_msgs: the message structs the pipelines share (Image, Target, ...) and their codecs,
+# registered in the MessageRegistry by tether::register_framework_messages(): JSON (json_*.cpp,
+# the schemas in schemas/, embedded at build time) and ROS 2 (ros2_*.cpp). A shared library, so
+# that every plugin and the CLI see one copy of the codecs; it brings in OpenCV and Eigen,
+# which the runtime core itself does not need.
+file(GLOB msgs_schema_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/schemas/*/*.json)
+set(msgs_schemas_cpp ${CMAKE_CURRENT_BINARY_DIR}/schemas_embedded.cpp)
+add_custom_command(OUTPUT ${msgs_schemas_cpp}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/schemas -DOUT=${msgs_schemas_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
+  DEPENDS ${msgs_schema_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
+  COMMENT "Embedding JSON schemas of the framework messages")
+
+# Every source in src/: the JSON codecs and the ROS 2 ones (added by their own files).
+file(GLOB msgs_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(tether_msgs SHARED ${msgs_sources} ${msgs_schemas_cpp})
 add_library(tether::msgs ALIAS tether_msgs)
-set_target_properties(tether_msgs PROPERTIES EXPORT_NAME msgs)
-target_include_directories(tether_msgs INTERFACE
+set_target_properties(tether_msgs PROPERTIES EXPORT_NAME msgs
+  VERSION ${PROJECT_VERSION} SOVERSION ${TETHER_ABI_VERSION})
+target_include_directories(tether_msgs PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(tether_msgs INTERFACE tether opencv_core Eigen3::Eigen)
-install(TARGETS tether_msgs EXPORT tetherTargets)
+target_include_directories(tether_msgs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tether_msgs
+  PUBLIC tether opencv_core opencv_imgcodecs Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE opencv_imgproc)
+install(TARGETS tether_msgs EXPORT tetherTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/tether DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")

@@ -1,20 +1,11 @@
-# Recording and replay: in lib/ the MCAP writer/reader and message codecs (tether_mcap, shared
+# Recording and replay: in lib/ the MCAP writer/reader and packet_codec (tether_mcap, shared
 # with `tether fit`), in nodes/ the mcap_recorder and mcap_player nodes, in cli/ `tether log`.
-# The JSON schemas the logs carry are in schemas/, embedded at build time.
-file(GLOB record_schema_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/schemas/*/*.json)
-set(record_schemas_cpp ${CMAKE_CURRENT_BINARY_DIR}/schemas_embedded.cpp)
-add_custom_command(OUTPUT ${record_schemas_cpp}
-  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/schemas -DOUT=${record_schemas_cpp}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
-  DEPENDS ${record_schema_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
-  COMMENT "Embedding JSON schemas for logs")
-
+# The messages' JSON forms are not here: each type registers its own in the MessageRegistry
+# (the framework's in framework/msgs, a plugin's beside its type), and packet_codec looks them up.
 add_library(tether_mcap STATIC
-  lib/mcap_format.cpp lib/mcap_writer.cpp lib/mcap_reader.cpp lib/base64.cpp lib/schemas.cpp
-  ${record_schemas_cpp} lib/message_codec.cpp lib/image_codec.cpp lib/packet_codec.cpp)
+  lib/mcap_format.cpp lib/mcap_writer.cpp lib/mcap_reader.cpp lib/packet_codec.cpp)
 target_include_directories(tether_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(tether_mcap PUBLIC tether::tether tether::msgs nlohmann_json::nlohmann_json
-  opencv_core opencv_imgcodecs opencv_imgproc)
+target_link_libraries(tether_mcap PUBLIC tether::tether tether::msgs nlohmann_json::nlohmann_json)
 
 # zstd-compressed chunks (written by other tools) are read when libzstd is there (libzstd-dev).
 find_path(ZSTD_INCLUDE_DIR zstd.h)

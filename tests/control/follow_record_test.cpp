@@ -2,20 +2,21 @@
 // outputs through mcap_recorder, their schemas, and their JSON read back.
 #include <gtest/gtest.h>
 #include <tether/testing.hpp>
+#include <tether/json_messages.hpp>
+#include <tether/json_schemas.hpp>
 #include <tether/types.hpp>
 
 #include <set>
 #include <string>
 
 #include "mcap_reader.hpp"
-#include "message_codec.hpp"
 #include "packet_codec.hpp"
-#include "schemas.hpp"
 #include "scratch.hpp"
 #include "targets.hpp"
 
 using namespace tether;
 using namespace tether::record;
+using namespace tether::msgs;
 using nlohmann::json;
 
 namespace {

@@ -12,19 +12,21 @@
 #include <random>
 #include <sstream>
 
+#include <tether/json_messages.hpp>
+#include <tether/json_schemas.hpp>
+
 #include "cli_run.hpp"
 #include "cv_simulator.hpp"
 #include "kalman_fit.hpp"
 #include "mcap_format.hpp"
 #include "mcap_reader.hpp"
 #include "mcap_writer.hpp"
-#include "message_codec.hpp"
-#include "schemas.hpp"
 #include "scratch.hpp"
 #include "track_readers.hpp"
 
 using namespace tether::fit;
 namespace rec = tether::record;
+namespace msgs = tether::msgs;
 namespace fs = std::filesystem;
 using tether_test::CliRun;
 using tether_test::run_tether;
@@ -76,7 +78,7 @@ std::string write_target_log(const std::string& name, int samples, uint64_t seed
   const std::string path = scratch_path(name);
   rec::McapWriter w(path);
   const uint16_t schema =
-      w.add_schema("tether.Target", "jsonschema", rec::schema_text("tether.Target"));
+      w.add_schema("tether.Target", "jsonschema", msgs::schema_text("tether.Target"));
   const uint16_t det = w.add_channel(schema, "det.target", "json", {{"tether_type", "Target"}});
   uint32_t seq = 0;
   for (const Detection& d : data.tracks[0].steps) {
@@ -85,7 +87,7 @@ std::string write_target_log(const std::string& name, int samples, uint64_t seed
     t.center = {d.z(0), d.z(1)};
     t.id = 3;
     const int64_t stamp = 1'700'000'000'000'000'000LL + std::llround(d.t * 1e9);
-    w.write_message(det, seq++, stamp, stamp, rec::to_json(t, stamp).dump());
+    w.write_message(det, seq++, stamp, stamp, msgs::to_json(t, stamp).dump());
   }
   w.close();
   return path;
@@ -301,7 +303,7 @@ TEST(FitKalmanLogs, DamagedChunkedLogFitsOnlyThePartBeforeTheDamage) {
     m.u32(static_cast<uint32_t>(i));
     m.u64(static_cast<uint64_t>(stamp));
     m.u64(static_cast<uint64_t>(stamp));
-    const std::string json = rec::to_json(t, stamp).dump();
+    const std::string json = msgs::to_json(t, stamp).dump();
     m.bytes(json.data(), json.size());
     return m.record(kMessage);
   };
@@ -322,7 +324,7 @@ TEST(FitKalmanLogs, DamagedChunkedLogFitsOnlyThePartBeforeTheDamage) {
   schema.u16(1);
   schema.str("tether.Target");
   schema.str("jsonschema");
-  schema.str(rec::schema_text("tether.Target"));
+  schema.str(msgs::schema_text("tether.Target"));
   channel.u16(3);
   channel.u16(1);
   channel.str("det.target");

@@ -13,10 +13,11 @@
 #include <random>
 #include <sstream>
 
+#include <tether/json_messages.hpp>
+
 #include "cli_run.hpp"
 #include "control_laws.hpp"
 #include "mcap_writer.hpp"
-#include "message_codec.hpp"
 #include "packet_codec.hpp"
 #include "plant_model.hpp"
 #include "response_log.hpp"
@@ -25,6 +26,7 @@
 
 using namespace tether::fit;
 namespace rec = tether::record;
+namespace msgs = tether::msgs;
 namespace fs = std::filesystem;
 
 namespace {
@@ -164,16 +166,16 @@ std::string write_base_log(const std::string& name, const BaseLog& b) {
     const uint16_t safe = b.second_command ? log.typed("safety.cmd", "VelocityCommand", false) : 0;
     for (size_t i = 0; i < cmd_at.size(); ++i) {
       const int64_t t = kBoot + cmd_at[i];
-      log.add(cmd, t, rec::to_json(tether::VelocityCommand{v[i], w[i]}, t));
+      log.add(cmd, t, msgs::to_json(tether::VelocityCommand{v[i], w[i]}, t));
       if (b.second_command)
-        log.add(safe, t + 1'000'000, rec::to_json(tether::VelocityCommand{v[i], w[i]}, t));
+        log.add(safe, t + 1'000'000, msgs::to_json(tether::VelocityCommand{v[i], w[i]}, t));
     }
   }
   double theta = 0;
   for (size_t i = 0; i < odom_at.size(); ++i) {
     const int64_t t = kBoot + odom_at[i];
     theta += wm[i] * b.odometry_period;
-    log.add(odom, t, rec::to_json(tether::OdometryPose{0, 0, theta, vm[i], wm[i]}, t));
+    log.add(odom, t, msgs::to_json(tether::OdometryPose{0, 0, theta, vm[i], wm[i]}, t));
   }
   return log.close();
 }
@@ -195,15 +197,15 @@ std::string write_head_log(const std::string& name, bool joint_state, int bad_me
     tether::PanTiltCommand c;
     c.pan_rate = u[i];
     c.rates = true;
-    log.add(cmd, kBoot + cmd_at[i], rec::to_json(c, kBoot + cmd_at[i]));
+    log.add(cmd, kBoot + cmd_at[i], msgs::to_json(c, kBoot + cmd_at[i]));
   }
   for (size_t i = 0; i < state_at.size(); ++i) {
     const int64_t t = kBoot + state_at[i];
     tether::PanTiltCommand measured;
     measured.pan = angle[i];
-    nlohmann::json j = rec::to_json(measured, t);
+    nlohmann::json j = msgs::to_json(measured, t);
     if (joint_state)
-      j = {{"timestamp", rec::time_to_json(t)},
+      j = {{"timestamp", msgs::time_to_json(t)},
            {"position", {{"pan", angle[i]}, {"tilt", 0.0}}},
            {"moving", true}};
     if (static_cast<int>(i + 1) == bad_message) j["position"]["pan"] = "stuck";
@@ -248,11 +250,11 @@ TEST(GainsLog, AlignsAtTheResponseStampsWithTheCommandHeld) {
   auto odom_ns = [](int k) { return -5'000'000 + k * 10'000'000LL + (k == 3 ? 0 : k); };
   for (int k = 0; k < 8; ++k) {
     const int64_t t = kBoot + k * 25'000'000LL;
-    w.add(cmd, t, rec::to_json(tether::VelocityCommand{0.1 * k, 1.0 + k}, t));
+    w.add(cmd, t, msgs::to_json(tether::VelocityCommand{0.1 * k, 1.0 + k}, t));
   }
   for (int k = 0; k < 20; ++k) {
     const int64_t t = kBoot + odom_ns(k);
-    w.add(odom, t, rec::to_json(tether::OdometryPose{0, 0, 0, -1.0 * k, 100.0 + k}, t));
+    w.add(odom, t, msgs::to_json(tether::OdometryPose{0, 0, 0, -1.0 * k, 100.0 + k}, t));
   }
   std::vector<std::string> notes;
   const std::vector<ResponseLog> logs = read_response_logs({w.close()}, {}, &notes);

@@ -5,16 +5,18 @@
 #include <filesystem>
 #include <fstream>
 
+#include <tether/json_messages.hpp>
+#include <tether/json_schemas.hpp>
+
 #include "cv_simulator.hpp"
 #include "kalman_fit.hpp"
 #include "mcap_writer.hpp"
-#include "message_codec.hpp"
-#include "schemas.hpp"
 #include "scratch.hpp"
 #include "track_readers.hpp"
 
 using namespace tether::fit;
 namespace rec = tether::record;
+namespace msgs = tether::msgs;
 
 namespace {
 
@@ -22,7 +24,7 @@ namespace {
 std::string write_log(const TrackSet& data, const std::string& name, bool second_channel) {
   const std::string path = tether_test::scratch_path(name);
   rec::McapWriter w(path);
-  const uint16_t schema = w.add_schema("tether.Target", "jsonschema", rec::schema_text("tether.Target"));
+  const uint16_t schema = w.add_schema("tether.Target", "jsonschema", msgs::schema_text("tether.Target"));
   const uint16_t det = w.add_channel(schema, "det.target", "json", {{"tether_type", "Target"}});
   const uint16_t kf = second_channel
                           ? w.add_channel(schema, "kf.target", "json", {{"tether_type", "Target"}})
@@ -34,10 +36,10 @@ std::string write_log(const TrackSet& data, const std::string& name, bool second
     t.center = {d.z(0), d.z(1)};
     t.id = 3;
     const int64_t stamp = 1'700'000'000'000'000'000LL + static_cast<int64_t>(std::llround(d.t * 1e9));
-    w.write_message(det, seq, stamp, stamp, rec::to_json(t, stamp).dump());
+    w.write_message(det, seq, stamp, stamp, msgs::to_json(t, stamp).dump());
     if (second_channel) {
       t.present = true;
-      w.write_message(kf, seq, stamp, stamp, rec::to_json(t, stamp).dump());
+      w.write_message(kf, seq, stamp, stamp, msgs::to_json(t, stamp).dump());
     }
     ++seq;
   }
@@ -84,13 +86,13 @@ TEST(TrackLog, LogTimesSpanningMoreThan2To63NanosecondsAreNotASignedOverflow) {
   {
     rec::McapWriter w(path);
     const uint16_t schema =
-        w.add_schema("tether.Target", "jsonschema", rec::schema_text("tether.Target"));
+        w.add_schema("tether.Target", "jsonschema", msgs::schema_text("tether.Target"));
     const uint16_t det = w.add_channel(schema, "det.target", "json", {{"tether_type", "Target"}});
     tether::Target t;
     t.present = true;
     t.center = {1, 2};
     for (const uint64_t stamp : {uint64_t{1}, uint64_t{1} << 63})
-      w.write_message(det, 0, stamp, stamp, rec::to_json(t, 1).dump());
+      w.write_message(det, 0, stamp, stamp, msgs::to_json(t, 1).dump());
   }
   const TrackSet s = read_track_log(path);
   ASSERT_EQ(s.tracks.size(), 1u);

@@ -31,6 +31,26 @@ loader_test_plugin(loader_duplicate_second duplicate duplicate_second duplicate_
 loader_test_plugin(loader_shadowing_pass_through shadow_name shadowing_pass_through pass_through)
 loader_test_plugin(loader_core_nodes_stand_in shadow_file tether_core_nodes core_nodes_stand_in)
 
+# Message types: layout_first and layout_second define the struct of "LayoutProbe" with
+# other layouts (the second to load is refused); throwing_codecs throws from its
+# TETHER_MESSAGE_CODECS function.
+function(layout_test_plugin target layout name)
+  add_library(${target} MODULE layout_test_plugin.cpp)
+  target_link_libraries(${target} PRIVATE tether::tether)
+  target_link_options(${target} PRIVATE LINKER:--no-undefined)
+  target_compile_definitions(${target} PRIVATE TETHER_TEST_LAYOUT=${layout}
+    TETHER_TEST_PLUGIN_NAME="${name}" ${ARGN})
+  set_target_properties(${target} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/loader_plugins/layout)
+  add_dependencies(plugin_loader_test ${target})
+endfunction()
+layout_test_plugin(layout_first 1 layout_probe_first)
+layout_test_plugin(layout_second 2 layout_probe_second)
+layout_test_plugin(throwing_codecs 1 layout_probe_throwing TETHER_TEST_THROWING_CODECS)
+
+# The MessageRegistry itself: lookups, replaced forms, conflicts, failing registrations.
+tether_add_test(message_registry_test SOURCES message_registry_test.cpp)
+
 # A plain module, without --no-undefined on purpose: it links, and its load must fail.
 add_library(undefined_symbol_plugin MODULE undefined_symbol_plugin.cpp)
 target_link_libraries(undefined_symbol_plugin PRIVATE tether::tether)

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "tether/message_registry.hpp"
 #include "tether/registry.hpp"
 #include "tether/version.hpp"
 
@@ -196,4 +197,49 @@ TEST(PluginLoader, AnUndefinedSymbolIsNamedDemangledBesideTheMangledName) {
   EXPECT_NE(e.message.find("tether_test::missing_on_purpose(int, double)"), std::string::npos)
       << e.message;
   EXPECT_EQ(g.find("calls_a_missing_function"), nullptr);
+}
+
+// Two plugins that each define the struct of message type "LayoutProbe", with other layouts
+// (one built against older headers): the second is refused, naming both files and layouts.
+TEST(PluginLoader, TwoLayoutsOfOneMessageTypeAreALoadErrorNamingBothFilesAndLayouts) {
+  const std::string dir = loader_plugins("layout");
+  ASSERT_TRUE(std::filesystem::exists(dir + "/liblayout_second.so")) << dir;
+  const std::string first = canonical(dir + "/liblayout_first.so");
+  const std::string second = canonical(dir + "/liblayout_second.so");
+  auto& g = PluginRegistry::global();
+  const size_t before = g.errors().size();
+  EXPECT_TRUE(g.load_file(first));
+  ASSERT_EQ(g.errors().size(), before) << g.errors().back().message;
+  EXPECT_FALSE(g.load_file(second));
+  ASSERT_EQ(g.errors().size(), before + 1);
+  const LoadError& e = g.errors().back();
+  EXPECT_EQ(e.file, second);
+  EXPECT_TRUE(has(e.message, "message type 'LayoutProbe' is registered by " + first +
+                                 " as probe::Reading (8 bytes, align 4) and by " + second +
+                                 " as probe::Reading (24 bytes, align 8)"))
+      << e.message;
+  EXPECT_TRUE(has(e.message, "TETHER_MESSAGE_TYPE")) << e.message;  // how to fix it
+  // The first file's layout is the one kept.
+  const MessageType* t = MessageRegistry::global().find("LayoutProbe");
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->layout.size, 8u);
+  EXPECT_EQ(t->registered_by, first);
+}
+
+// An exception out of a TETHER_MESSAGE_CODECS function (run while the file is loaded) is a
+// load error of that file, not the end of the process.
+TEST(PluginLoader, AThrowingMessageCodecsFunctionIsALoadErrorOfItsFile) {
+  const std::string file = canonical(loader_plugins("layout") + "/libthrowing_codecs.so");
+  auto& g = PluginRegistry::global();
+  const size_t before = g.errors().size();
+  EXPECT_FALSE(g.load_file(file));
+  ASSERT_EQ(g.errors().size(), before + 1);
+  const LoadError& e = g.errors().back();
+  EXPECT_EQ(e.file, file);
+  EXPECT_TRUE(has(e.message,
+                  "message codecs register_throwing_probe failed to register: the schema file of "
+                  "ThrowingProbe is missing"))
+      << e.message;
+  // The error went to this file alone: none is left for the next one.
+  EXPECT_TRUE(MessageRegistry::global().take_errors().empty());
 }

@@ -12,6 +12,8 @@
 #include <iterator>
 #include <opencv2/core.hpp>
 
+#include <tether/json_messages.hpp>
+
 #include "mcap_format.hpp"
 #include "mcap_writer.hpp"
 #include "packet_codec.hpp"
@@ -19,6 +21,7 @@
 namespace fs = std::filesystem;
 using namespace tether;
 using namespace tether::record;
+using namespace tether::msgs;
 
 namespace {
 
@@ -39,8 +42,9 @@ Packet packet(T value, int64_t stamp) {
 // A log of every recordable type, one or two messages each, through McapWriter.
 void write_all_types(const fs::path& path, ImageFormat image_format) {
   McapWriter w(path.string());
-  ImageEncodeOptions images;
-  images.format = image_format;
+  ImageEncodeOptions image_settings;
+  image_settings.format = image_format;
+  const CodecOptions images = codec_options(image_settings);
   int64_t stamp = 1'000'000'000;
   uint32_t seq = 0;
   auto put = [&](const std::string& type, const std::string& topic, const Packet& p) {

@@ -13,6 +13,9 @@ foreach(t live_protocol_test live_page_test)
   add_dependencies(${t} tether_cli foxglove_server tether_synthetic_sources colour_person_detector tether_kalman_cv
     tether_control tether_core_nodes)
 endforeach()
+# A plugin's own message type gets a channel of the live view (an in-process LiveView).
+tether_add_test(live_plugin_type_test SOURCES plugin_type_channels_test.cpp LIBRARIES tether_live)
+add_dependencies(live_plugin_type_test tether_core_nodes)
 # The shipped Foxglove layout against the colour follower's channels (an in-process LiveView).
 tether_add_test(live_layout_test SOURCES layout_test.cpp LIBRARIES tether_live)
 add_dependencies(live_layout_test video_source colour_person_detector tether_kalman_cv tether_control)

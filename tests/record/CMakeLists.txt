@@ -6,14 +6,16 @@ if(ZSTD_INCLUDE_DIR AND ZSTD_LIBRARY)  # found by plugins/record: build zstd chu
   target_include_directories(record_file_test PRIVATE ${ZSTD_INCLUDE_DIR})
   target_link_libraries(record_file_test PRIVATE ${ZSTD_LIBRARY})
 endif()
-tether_add_test(record_codec_test SOURCES codec_test.cpp record_test_nodes.cpp LIBRARIES tether_mcap)
+# record_test_nodes.cpp makes its frames with OpenCV's imgproc.
+tether_add_test(record_codec_test SOURCES codec_test.cpp record_test_nodes.cpp
+  LIBRARIES tether_mcap opencv_imgproc)
 tether_add_test(record_graph_test SOURCES recorder_player_test.cpp record_test_nodes.cpp
-  LIBRARIES tether_mcap)
+  LIBRARIES tether_mcap opencv_imgproc)
 # The graph tests load mcap_recorder/mcap_player and tick_source from the build tree.
 add_dependencies(record_graph_test tether_record tether_core_nodes)
 # The recorder's inputs follow its topics (in0..inN-1).
 tether_add_test(record_inputs_test SOURCES recorder_inputs_test.cpp record_test_nodes.cpp
-  LIBRARIES tether_mcap)
+  LIBRARIES tether_mcap opencv_imgproc)
 add_dependencies(record_inputs_test tether_record)
 
 # Crash safety: a child process that records until it is killed or interrupted.
@@ -27,7 +29,7 @@ add_dependencies(record_crash_test record_crash_child tether_record)
 
 # @mcap/core reads our logs (npm installs it into <build>/record-npm on first run).
 tether_add_test(record_mcap_core_test SOURCES mcap_core_reader_test.cpp record_test_nodes.cpp
-  LIBRARIES tether_mcap)
+  LIBRARIES tether_mcap opencv_imgproc)
 add_dependencies(record_mcap_core_test tether_record)
 
 # The shipped graphs (graphs/record_track_video.yaml, graphs/replay_kalman.yaml) on vtest.avi.

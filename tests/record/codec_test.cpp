@@ -4,16 +4,17 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "base64.hpp"
-#include "image_codec.hpp"
-#include "message_codec.hpp"
+#include <tether/base64.hpp>
+#include <tether/json_messages.hpp>
+#include <tether/json_schemas.hpp>
+
 #include "packet_codec.hpp"
 #include "record_test_nodes.hpp"
-#include "schemas.hpp"
 
 #include <set>
 
 using namespace tether::record;
+using namespace tether::msgs;
 using nlohmann::json;
 
 TEST(Base64, MatchesRfc4648VectorsAndRejectsBadText) {
@@ -84,7 +85,7 @@ TEST(Schemas, GroundTruthHasItsOwnSchemaAndTargetLostItsTruth) {
 TEST(MessageCodec, EveryTypeRoundTripsBitExactThroughJsonText) {
   for (const rtest::Scripted& s : rtest::make_script(6)) {
     const std::string type = s.packet.type();
-    const std::string bytes = encode_packet(s.packet, {ImageFormat::Png, 90, 1});
+    const std::string bytes = encode_packet(s.packet, {{"image_format", "png"}});
     const tether::Packet back = decode_packet(type, bytes, s.stamp_ns);
     EXPECT_TRUE(rtest::same_packet(s.packet, back)) << type << ": " << bytes.substr(0, 300);
     EXPECT_EQ(back.stamp_ns, s.stamp_ns);

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "shell.hpp"
-#include "base64.hpp"
+#include <tether/base64.hpp>
 #include "mcap_reader.hpp"
 #include "test_files.hpp"
 
@@ -98,7 +98,7 @@ TEST_P(McapCoreCompressed, EveryMessageReadsBackEqual) {
     EXPECT_EQ(m.sequence, want[i]["sequence"].get<uint32_t>());
     EXPECT_EQ(std::to_string(m.log_time), want[i]["log_time"].get<std::string>());
     EXPECT_EQ(std::to_string(m.publish_time), want[i]["publish_time"].get<std::string>());
-    ASSERT_EQ(r.read_data(m), tether::record::base64_decode(want[i]["data"].get<std::string>()));
+    ASSERT_EQ(r.read_data(m), tether::msgs::base64_decode(want[i]["data"].get<std::string>()));
   }
   // The one-call API too, in log-time order.
   const auto msgs = tether::record::read_channel(path, "/measurement");

@@ -141,8 +141,8 @@ class MessageRegistry {
   std::vector<std::string> json_types() const;
   /// Names of the types with a ROS 2 form, sorted.
   std::vector<std::string> ros2_types() const;
-  /// The type whose JSON schema (under any options) or reads_schemas is `schema`, or null.
-  /// Schemas that depend on options are matched by the names they give for the default ones.
+  /// The type whose reads_schemas holds `schema`, else the one whose JSON schema (under the
+  /// default options) is `schema`, or null.
   const MessageType* find_by_schema(std::string_view schema) const;
   /// The (type, form) pairs that read or write ROS type `ros_type`, in registration order.
   std::vector<std::pair<const MessageType*, const Ros2Codec*>> find_ros2(

@@ -84,7 +84,7 @@ std::string field_list(const json& j) {
   return list;
 }
 
-// The field a channel reads from a message of a tether type (keys of message_codec.cpp).
+// The field a channel reads from a message of a tether type (keys of framework/msgs/src/json_messages.cpp).
 // A head command's angle fields are targets, not measurements: no default for a response.
 std::string default_field(const std::string& type, Channel c, bool command) {
   if (type == "VelocityCommand") {

@@ -3,9 +3,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include <tether/json_messages.hpp>
+
 #include "log_integrity.hpp"
 #include "mcap_reader.hpp"
-#include "message_codec.hpp"
 #include "track_readers.hpp"
 
 namespace tether::fit {
@@ -62,10 +63,10 @@ TrackSet read_track_log(const std::string& path, const LogOptions& options,
       };
       Target m;
       try {
-        m = record::target_from_json(nlohmann::json::parse(reader.read_data(refs[i])));
+        m = msgs::target_from_json(nlohmann::json::parse(reader.read_data(refs[i])));
       } catch (const nlohmann::json::exception& e) {
         throw InputError(path, 0, where() + " is not valid JSON: " + e.what());
-      } catch (const record::CodecError& e) {
+      } catch (const CodecError& e) {
         throw InputError(path, 0, where() + ": " + e.what());
       }
       if (m.present && !(std::abs(m.center.x) <= kMaxFitMagnitude &&

@@ -12,6 +12,8 @@
 #include <mutex>
 #include <thread>
 
+#include <tether/json_messages.hpp>
+
 #include "packet_codec.hpp"
 #include "web_assets.hpp"
 
@@ -90,7 +92,7 @@ struct LiveView::Impl {
 
   Runtime& rt;
   LiveOptions opt;
-  record::ImageEncodeOptions images;
+  CodecOptions images;  ///< the encoders' settings: images as JPEG at opt.jpeg_quality
   std::vector<std::unique_ptr<Chan>> chans;          ///< channel id = index
   std::vector<std::vector<Chan*>> by_port;           ///< [node][output], null: not served
   uint32_t stats_id = 0;
@@ -108,8 +110,7 @@ struct LiveView::Impl {
   std::thread encoder;
 
   Impl(Runtime& r, LiveOptions o) : rt(r), opt(std::move(o)) {
-    images.format = record::ImageFormat::Jpeg;
-    images.jpeg_quality = opt.jpeg_quality;
+    images = {{"image_format", "jpeg"}, {"jpeg_quality", std::to_string(opt.jpeg_quality)}};
   }
 
   void build_channels() {
@@ -120,7 +121,9 @@ struct LiveView::Impl {
       by_port[n].assign(gn.spec.outputs().size(), nullptr);
       for (size_t o = 0; o < gn.spec.outputs().size(); ++o) {
         const std::string type = o < gn.output_types.size() ? gn.output_types[o] : "";
-        if (!record::is_recordable(type)) continue;  // Empty, StereoPair, a plugin's own types
+        // Every type with a JSON form in the MessageRegistry, a plugin's own included; not
+        // Empty, StereoPair or a type nothing registered.
+        if (!record::is_recordable(type)) continue;
         auto c = std::make_unique<Chan>();
         const record::ChannelEncoding e = record::channel_encoding(type, images);
         c->info.id = static_cast<uint32_t>(chans.size());
@@ -288,7 +291,7 @@ struct LiveView::Impl {
                          {"sent", c.sent}, {"dropped", c.dropped}, {"queued", c.queued},
                          {"buffered", c.buffered}});
     const LiveCounters k = snapshot();
-    return {{"timestamp", record::time_to_json(stamp_ns)},
+    return {{"timestamp", msgs::time_to_json(stamp_ns)},
             {"wall_s", r.wall_s},
             {"running", !r.nodes.empty()},
             {"nodes", std::move(nodes)},

@@ -43,10 +43,11 @@ class FoxgloveServerNode : public Node {
     s.param("max_hz", &max_hz_, 30.0, "at most this many messages a second per topic")
         .range(0.1, 1000)
         .dynamic();
-    s.param("jpeg_quality", &images_.jpeg_quality, 80, "JPEG quality of images").range(1, 100);
+    s.param("jpeg_quality", &jpeg_quality_, 80, "JPEG quality of images").range(1, 100);
   }
 
   void start(const Params&) override {
+    options_ = {{"image_format", "jpeg"}, {"jpeg_quality", std::to_string(jpeg_quality_)}};
     ServerOptions o;
     o.address = address_;
     o.port = static_cast<uint16_t>(port_);
@@ -76,7 +77,7 @@ class FoxgloveServerNode : public Node {
       if (!server_->subscribed(id) || now < next_ok_[i]) continue;
       next_ok_[i] = now + static_cast<int64_t>(0.9e9 / max_hz_);
       server_->publish(id, static_cast<uint64_t>(std::max<int64_t>(p.stamp_ns, 0)),
-                       std::make_shared<const std::string>(record::encode_packet(p, images_)));
+                       std::make_shared<const std::string>(record::encode_packet(p, options_)));
     }
   }
 
@@ -103,7 +104,7 @@ class FoxgloveServerNode : public Node {
   void open(size_t i, const std::string& type) {
     record::ChannelEncoding e;
     try {
-      e = record::channel_encoding(type, images_);
+      e = record::channel_encoding(type, options_);
     } catch (const record::CodecError& err) {
       throw std::runtime_error("input in" + std::to_string(i) + " (topic '" + topic(i) +
                                "'): " + err.what());
@@ -124,7 +125,8 @@ class FoxgloveServerNode : public Node {
   std::string topics_text_, address_, token_;
   int port_ = 8765;
   double max_hz_ = 30;
-  record::ImageEncodeOptions images_;
+  int jpeg_quality_ = 80;
+  CodecOptions options_;  ///< the encoders' settings (images: JPEG at jpeg_quality)
   std::vector<int> channel_;
   std::vector<int64_t> next_ok_;
   std::unique_ptr<FoxgloveServer> server_;

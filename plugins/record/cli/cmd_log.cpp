@@ -16,7 +16,7 @@ using namespace tether::record;
 
 struct ChannelStats {
   uint64_t count = 0, bytes = 0, first = 0, last = 0;
-  uint64_t decode_errors = 0;
+  uint64_t decoded = 0, decode_errors = 0;
   std::string first_error;
 };
 
@@ -48,9 +48,11 @@ int log_info(const std::string& path, bool check, bool as_json) {
     for (const McapMessageRef& m : messages) {
       const McapChannel& c = reader->channels().at(m.channel_id);
       const std::string type = channel_tether_type(c, reader->schema_of(c));
-      if (type.empty()) continue;
+      // Known: JSON of a type registered with a decoder (the framework's, or a loaded plugin's).
+      if (type.empty() || c.message_encoding != "json" || !is_decodable(type)) continue;
       try {
         decode_packet(type, reader->read_data(m), static_cast<int64_t>(m.log_time));
+        ++stats[m.channel_id].decoded;
       } catch (const std::exception& e) {
         ChannelStats& s = stats[m.channel_id];
         if (s.decode_errors++ == 0)
@@ -78,7 +80,10 @@ int log_info(const std::string& path, bool check, bool as_json) {
       j["start_ns"] = s.first;
       j["end_ns"] = s.last;
     }
-    if (check) j["decode_errors"] = s.decode_errors;
+    if (check) {
+      j["decoded"] = s.decoded;  // messages read back as their type (0: a type not known here)
+      j["decode_errors"] = s.decode_errors;
+    }
     channels.push_back(std::move(j));
   }
 
@@ -151,7 +156,9 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
   auto check = std::make_shared<bool>(false);
   auto json = std::make_shared<bool>(false);
   info->add_option("FILE", *path, "MCAP log")->required();
-  info->add_flag("--check", *check, "also decode every message of a known type");
+  info->add_flag("--check", *check,
+                 "also decode every JSON message of a known type (the framework's, or one a "
+                 "loaded plugin registers)");
   info->add_flag("--json", *json, "print one JSON object instead of the table");
   info->callback([=] {
     const int rc = log_info(*path, *check, *json);

@@ -1,128 +1,92 @@
 #include "packet_codec.hpp"
 
-#include <algorithm>
+#include <exception>
 
-#include <tether/types.hpp>
-
-#include "message_codec.hpp"
-#include "schemas.hpp"
+#include <tether/framework_messages.hpp>
 
 namespace tether::record {
 
-using nlohmann::json;
-
-std::vector<std::string> recordable_types() {
-  return {"Image",         "DepthImage",     "Target",         "GroundTruth",  "Window",
-          "StateEstimate", "VelocityCommand", "PanTiltCommand", "OdometryPose", "FollowerState",
-          "Path2D",        "SonarScan"};
-}
-
-bool is_recordable(const std::string& type) {
-  const auto types = recordable_types();
-  return std::find(types.begin(), types.end(), type) != types.end();
-}
-
 namespace {
+
+const MessageRegistry& registry() {
+  register_framework_messages();
+  return MessageRegistry::global();
+}
+
 std::string recordable_list() {
   std::string s;
   for (const std::string& t : recordable_types()) s += (s.empty() ? "" : ", ") + t;
   return s;
 }
+
+const JsonCodec& json_form(const std::string& type, const char* what) {
+  const MessageType* t = registry().find(type);
+  if (!t || !t->json)
+    throw CodecError("messages of type '" + type + "' cannot be " + what +
+                     " (types with a JSON form: " + recordable_list() +
+                     "; a plugin adds its own with TETHER_MESSAGE_CODECS)");
+  return *t->json;
+}
+
 }  // namespace
 
-ChannelEncoding channel_encoding(const std::string& type, const ImageEncodeOptions& images) {
-  std::string schema;
-  if (type == "Image")
-    schema = image_schema_name(images.format);
-  else if (type == "DepthImage")
-    schema = "foxglove.RawImage";
-  else if (type == "OdometryPose")
-    schema = "foxglove.Odometry";
-  else if (is_recordable(type))
-    schema = "tether." + type;
-  else
-    throw CodecError("messages of type '" + type + "' cannot be recorded (recordable types: " +
-                     recordable_list() + ")");
+std::vector<std::string> recordable_types() { return registry().json_types(); }
+
+bool is_recordable(const std::string& type) {
+  const MessageType* t = registry().find(type);
+  return t && t->json && t->json->encode && t->json->schema;
+}
+
+bool is_decodable(const std::string& type) {
+  const MessageType* t = registry().find(type);
+  return t && t->json && t->json->decode;
+}
+
+ChannelEncoding channel_encoding(const std::string& type, const CodecOptions& options) {
+  const JsonCodec& codec = json_form(type, "recorded");
+  if (!codec.schema || !codec.encode)
+    throw CodecError("messages of type '" + type + "' are only read, not written, as JSON");
+  const JsonSchema s = codec.schema(options);
   ChannelEncoding e;
-  e.schema_name = schema;
-  e.schema_text = schema_text(schema);
+  e.schema_name = s.name;
+  e.schema_encoding = s.encoding;
+  e.schema_text = s.text;
   return e;
 }
 
-std::string encode_packet(const Packet& p, const ImageEncodeOptions& images) {
-  const int64_t t = p.stamp_ns;
-  json j;
-  if (p.is<Image>())
-    j = image_to_json(*p.as<Image>(), t, images);
-  else if (p.is<DepthImage>())
-    j = depth_to_json(*p.as<DepthImage>(), t);
-  else if (p.is<Target>())
-    j = to_json(*p.as<Target>(), t);
-  else if (p.is<GroundTruth>())
-    j = to_json(*p.as<GroundTruth>(), t);
-  else if (p.is<Window>())
-    j = to_json(*p.as<Window>(), t);
-  else if (p.is<StateEstimate>())
-    j = to_json(*p.as<StateEstimate>(), t);
-  else if (p.is<VelocityCommand>())
-    j = to_json(*p.as<VelocityCommand>(), t);
-  else if (p.is<PanTiltCommand>())
-    j = to_json(*p.as<PanTiltCommand>(), t);
-  else if (p.is<OdometryPose>())
-    j = to_json(*p.as<OdometryPose>(), t);
-  else if (p.is<FollowerState>())
-    j = to_json(*p.as<FollowerState>(), t);
-  else if (p.is<Path2D>())
-    j = to_json(*p.as<Path2D>(), t);
-  else if (p.is<SonarScan>())
-    j = to_json(*p.as<SonarScan>(), t);
-  else
+std::string encode_packet(const Packet& p, const CodecOptions& options) {
+  const JsonCodec& codec = json_form(p.type(), "recorded");
+  if (!codec.encode)
     throw CodecError(std::string("messages of type '") + p.type() +
-                     "' cannot be recorded (recordable types: " + recordable_list() + ")");
-  return j.dump();
+                     "' are only read, not written, as JSON");
+  try {
+    return codec.encode(p, options);
+  } catch (const CodecError&) {
+    throw;
+  } catch (const std::exception& e) {  // a plugin's encoder failing some other way
+    throw CodecError(std::string("the JSON encoder of ") + p.type() + " failed: " + e.what());
+  }
 }
-
-namespace {
-template <class T>
-Packet packet(T value, int64_t stamp_ns) {
-  return Packet::of<T>(std::make_shared<const T>(std::move(value)), stamp_ns);
-}
-}  // namespace
 
 Packet decode_packet(const std::string& type, const std::string& data, int64_t stamp_ns) {
-  json j;
+  const JsonCodec& codec = json_form(type, "decoded");
+  if (!codec.decode)
+    throw CodecError("messages of type '" + type + "' are only written, not read, as JSON");
   try {
-    j = json::parse(data);
-  } catch (const json::exception& e) {
-    throw CodecError(std::string("message is not valid JSON: ") + e.what());
+    return codec.decode(data, stamp_ns);
+  } catch (const CodecError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CodecError("the JSON decoder of " + type + " failed: " + e.what());
   }
-  if (type == "Image") return packet(image_from_json(j), stamp_ns);
-  if (type == "DepthImage") return packet(depth_from_json(j), stamp_ns);
-  if (type == "Target") return packet(target_from_json(j), stamp_ns);
-  if (type == "GroundTruth") return packet(ground_truth_from_json(j), stamp_ns);
-  if (type == "Window") return packet(window_from_json(j), stamp_ns);
-  if (type == "StateEstimate") return packet(state_estimate_from_json(j), stamp_ns);
-  if (type == "VelocityCommand") return packet(velocity_from_json(j), stamp_ns);
-  if (type == "PanTiltCommand") return packet(pan_tilt_from_json(j), stamp_ns);
-  if (type == "OdometryPose") return packet(odometry_from_json(j), stamp_ns);
-  if (type == "FollowerState") return packet(follower_state_from_json(j), stamp_ns);
-  if (type == "Path2D") return packet(path_from_json(j), stamp_ns);
-  if (type == "SonarScan") return packet(sonar_scan_from_json(j), stamp_ns);
-  throw CodecError("no decoder for type '" + type + "' (decodable types: " + recordable_list() +
-                   ")");
 }
 
 std::string channel_tether_type(const McapChannel& channel, const McapSchema* schema) {
   auto it = channel.metadata.find("tether_type");
   if (it != channel.metadata.end()) return it->second;
   if (!schema) return "";
-  if (schema->name == "foxglove.CompressedImage" || schema->name == "foxglove.RawImage")
-    return "Image";
-  if (schema->name == "foxglove.Odometry") return "OdometryPose";
-  const std::string prefix = "tether.";
-  if (schema->name.rfind(prefix, 0) == 0 && is_recordable(schema->name.substr(prefix.size())))
-    return schema->name.substr(prefix.size());
-  return "";
+  const MessageType* t = registry().find_by_schema(schema->name);
+  return t ? t->name : "";
 }
 
 }  // namespace tether::record

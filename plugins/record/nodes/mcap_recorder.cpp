@@ -1,7 +1,8 @@
 // mcap_recorder: writes every message arriving on its inputs to one MCAP log, with its stamp.
 // One input per topic listed in `topics` (in0..inN-1, read when the graph is checked, so an
 // edge to an input past the list is a graph error); without `topics`, eight inputs in0..in7
-// recorded as /in0../in7. Inputs take any recordable type. A channel is created when its
+// recorded as /in0../in7. Inputs take any type with a JSON form in the MessageRegistry (the
+// framework's and any plugin's own, TETHER_MESSAGE_CODECS). A channel is created when its
 // first message arrives (its type is known only then). Each message is flushed to the OS at
 // once, so a kill or crash keeps everything written before; stop() (normal end, SIGINT, or a
 // failure elsewhere) adds the summary and footer.
@@ -45,15 +46,18 @@ class McapRecorder : public Node {
     s.param("image_format", &image_format_, "jpeg",
             "how images are stored: jpeg, png (lossless) or raw")
         .choices({"jpeg", "png", "raw"});
-    s.param("jpeg_quality", &images_.jpeg_quality, 90, "JPEG quality").range(1, 100);
-    s.param("png_level", &images_.png_level, 1, "PNG zlib level (0 none, 9 smallest)")
+    s.param("jpeg_quality", &jpeg_quality_, 90, "JPEG quality").range(1, 100);
+    s.param("png_level", &png_level_, 1, "PNG zlib level (0 none, 9 smallest)")
         .range(0, 9);
     s.param("flush", &flush_, true,
             "flush each message to the OS (survives kill -9); false: buffered, faster");
   }
 
   void start(const Params&) override {
-    images_.format = parse_image_format(image_format_);
+    // The encoders' settings, by name (the image codec reads these three; others ignore them).
+    options_ = {{"image_format", image_format_},
+                {"jpeg_quality", std::to_string(jpeg_quality_)},
+                {"png_level", std::to_string(png_level_)}};
     McapWriterOptions o;
     o.flush_each_message = flush_;
     channel_.assign(in_.size(), -1);
@@ -74,7 +78,7 @@ class McapRecorder : public Node {
       std::string data;
       try {
         if (channel_[i] < 0) open_channel(i, pkt.type());
-        data = encode_packet(pkt, images_);
+        data = encode_packet(pkt, options_);
       } catch (const CodecError& e) {
         throw std::runtime_error("input in" + std::to_string(i) + " (topic '" + topic(i) +
                                  "'): " + e.what());
@@ -116,11 +120,11 @@ class McapRecorder : public Node {
   }
 
   void open_channel(int i, const std::string& type) {
-    const ChannelEncoding e = channel_encoding(type, images_);
+    const ChannelEncoding e = channel_encoding(type, options_);
     const uint16_t schema = writer_->add_schema(e.schema_name, e.schema_encoding, e.schema_text);
     std::map<std::string, std::string> meta{{"tether_type", type},
                                             {"tether_input", "in" + std::to_string(i)}};
-    if (type == "Image") meta["tether_image_format"] = to_string(images_.format);
+    if (type == "Image") meta["tether_image_format"] = image_format_;
     channel_[i] = writer_->add_channel(schema, topic(i), e.message_encoding, meta);
   }
 
@@ -129,7 +133,8 @@ class McapRecorder : public Node {
   std::string path_, topics_text_, image_format_;
   bool flush_ = true;
   std::vector<std::string> topics_;
-  ImageEncodeOptions images_;
+  int jpeg_quality_ = 90, png_level_ = 1;
+  CodecOptions options_;
   std::unique_ptr<McapWriter> writer_;
 };
 

@@ -1,4 +1,4 @@
-#include "image_codec.hpp"
+#include "tether/json_messages.hpp"
 
 #include <cstring>
 #include <opencv2/imgcodecs.hpp>
@@ -6,10 +6,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "base64.hpp"
-#include "message_codec.hpp"
+#include "tether/base64.hpp"
 
-namespace tether::record {
+namespace tether::msgs {
 
 using nlohmann::json;
 
@@ -27,6 +26,45 @@ const char* to_string(ImageFormat f) {
     case ImageFormat::Raw: return "raw";
   }
   return "?";
+}
+
+namespace {
+int int_option(const CodecOptions& options, const char* key, int fallback, int lo, int hi) {
+  auto it = options.find(key);
+  if (it == options.end()) return fallback;
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != it->second.size() || v < lo || v > hi)
+    throw CodecError(std::string("codec option '") + key + "' is '" + it->second +
+                     "', not an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+  return v;
+}
+}  // namespace
+
+ImageEncodeOptions image_options(const CodecOptions& options) {
+  ImageEncodeOptions o;
+  auto it = options.find("image_format");
+  if (it != options.end()) {
+    try {
+      o.format = parse_image_format(it->second);
+    } catch (const std::invalid_argument& e) {
+      throw CodecError(std::string("codec option 'image_format': ") + e.what());
+    }
+  }
+  o.jpeg_quality = int_option(options, "jpeg_quality", o.jpeg_quality, 1, 100);
+  o.png_level = int_option(options, "png_level", o.png_level, 0, 9);
+  return o;
+}
+
+CodecOptions codec_options(const ImageEncodeOptions& o) {
+  return {{"image_format", to_string(o.format)},
+          {"jpeg_quality", std::to_string(o.jpeg_quality)},
+          {"png_level", std::to_string(o.png_level)}};
 }
 
 const char* image_schema_name(ImageFormat f) {
@@ -225,4 +263,4 @@ DepthImage depth_from_json(const json& j) {
   return d;
 }
 
-}  // namespace tether::record
+}  // namespace tether::msgs

@@ -1,9 +1,9 @@
-#include "schemas.hpp"
+#include "tether/json_schemas.hpp"
 
 #include <map>
 #include <stdexcept>
 
-namespace tether::record {
+namespace tether::msgs {
 
 const std::map<std::string, std::string>& embedded_schemas();  // generated
 
@@ -20,4 +20,4 @@ std::vector<std::string> schema_names() {
   return names;
 }
 
-}  // namespace tether::record
+}  // namespace tether::msgs

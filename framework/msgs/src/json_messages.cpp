@@ -1,10 +1,10 @@
-#include "message_codec.hpp"
+#include "tether/json_messages.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-namespace tether::record {
+namespace tether::msgs {
 
 using nlohmann::json;
 
@@ -340,4 +340,4 @@ SonarScan sonar_scan_from_json(const json& j) {
   return m;
 }
 
-}  // namespace tether::record
+}  // namespace tether::msgs

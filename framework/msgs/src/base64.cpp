@@ -1,9 +1,9 @@
-#include "base64.hpp"
+#include "tether/base64.hpp"
 
 #include <array>
 #include <stdexcept>
 
-namespace tether::record {
+namespace tether::msgs {
 
 namespace {
 constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -67,4 +67,4 @@ std::string base64_decode(const std::string& text) {
   return out;
 }
 
-}  // namespace tether::record
+}  // namespace tether::msgs
