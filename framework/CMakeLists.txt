@@ -11,6 +11,7 @@ add_library(tether SHARED
   core/graph_loader.cpp
   core/graph_builder.cpp
   core/graph_dot.cpp
+  core/graph_machines.cpp
   core/edge_queue.cpp
   core/node_runner.cpp
   core/run_stats.cpp

@@ -25,6 +25,8 @@ class EdgeQueue {
   /// dropped, and a producer waiting for room goes on.
   void abandon();
   void wake_producer() { space_.notify(); }
+  /// The consumer has abandoned the queue (any thread).
+  bool abandoned() const { return abandoned_.load(std::memory_order_relaxed); }
 
   /// Consumer side.
   bool peek(Packet& out);  ///< copies the head, false when empty

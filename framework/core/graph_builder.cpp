@@ -299,6 +299,7 @@ std::unique_ptr<Graph> build_graph(const GraphDesc& desc, const PluginRegistry& 
     }
   }
 
+  if (diags.items().size() == errors_before) check_machines(desc, *g, diags);
 
   if (diags.items().size() != errors_before) return nullptr;
   return g;

@@ -127,7 +127,8 @@ class Loader {
  public:
   explicit Loader(Diagnostics& d) : diags_(d) {}
 
-  void load_file(const std::string& path, const Location& included_from, GraphDesc& out) {
+  void load_file(const std::string& path, const Location& included_from, GraphDesc& out,
+                 const std::string& default_machine = "") {
     std::error_code ec;
     fs::path canonical = fs::weakly_canonical(path, ec);
     std::string key = ec ? path : canonical.string();
@@ -160,7 +161,7 @@ class Loader {
     YAML::Node root;
     if (!parse(text, path, root)) return;
     active_.insert(key);
-    read_root(root, path, out);
+    read_root(root, path, out, default_machine);
     active_.erase(key);
   }
 
@@ -255,22 +256,77 @@ class Loader {
     return s.find("->") == std::string::npos;
   }
 
-  void read_root(const YAML::Node& root, const std::string& file, GraphDesc& out) {
+  /// Machine names: as node names, but no '-' (they go into DDS topic names).
+  static bool is_machine_name(const std::string& s) {
+    return is_identifier(s) && s.find('-') == std::string::npos;
+  }
+
+  bool read_machine(const YAML::Node& v, const std::string& file, const std::string& what,
+                    std::string& out) {
+    std::string m = v.IsScalar() ? v.Scalar() : "";
+    if (!is_machine_name(m)) {
+      diags_.error(at(file, v), what + " must be a machine name (letters, digits and '_', " +
+                                    "starting with a letter or '_'), e.g. robot or laptop");
+      return false;
+    }
+    out = m;
+    return true;
+  }
+
+  /// `default_machine` applies to the nodes of its file and of the files it includes that set
+  /// none of their own; the top-level file's `name` and `machines` apply to the whole graph.
+  void read_root(const YAML::Node& root, const std::string& file, GraphDesc& out,
+                 std::string default_machine = "") {
     if (root.IsNull()) return;
     if (!root.IsMap()) {
       diags_.error(at(file, root), "a graph file is a map with 'nodes' and 'edges' keys");
       return;
     }
     unique_keys(root, file, "at the top level");
-    static const std::vector<std::string> keys = {"include", "nodes", "edges", "defaults",
-                                                  "description"};
+    static const std::vector<std::string> keys = {"include",  "nodes",           "edges",
+                                                  "defaults", "description",     "name",
+                                                  "machines", "default_machine"};
     for (const auto& kv : root) {
       std::string k;
       if (!key_text(kv.first, file, "at the top level", k)) continue;
       if (std::find(keys.begin(), keys.end(), k) == keys.end())
         diags_.error(at(file, kv.first),
                      "unknown top-level key '" + k + "'" + did_you_mean(k, keys) +
-                         " (allowed: include, nodes, edges, defaults, description)");
+                         " (allowed: include, nodes, edges, defaults, description, name, " +
+                         "machines, default_machine)");
+    }
+    const bool top = file == out.file;
+    if (auto n = root["name"]) {
+      std::string v = n.IsScalar() ? n.Scalar() : "";
+      if (!is_machine_name(v))
+        diags_.error(at(file, n), "'name' names the graph in DDS topics (/tether/NAME/...): " +
+                                      std::string("letters, digits and '_', starting with a ") +
+                                      "letter or '_', e.g. name: corridor_colour");
+      else if (top) {
+        out.name = v;
+        out.name_where = at(file, n);
+      }
+    }
+    if (auto ms = root["machines"]) {
+      if (!ms.IsSequence()) {
+        diags_.error(at(file, ms), "'machines' is a list of machine names, e.g. "
+                                   "machines: [robot, laptop]");
+      } else {
+        for (const auto& m : ms) {
+          std::string name;
+          if (!read_machine(m, file, "an entry of 'machines'", name)) continue;
+          bool seen = false;
+          for (const auto& [known, where] : out.machines) seen |= known == name;
+          if (!seen) out.machines.emplace_back(name, at(file, m));
+        }
+      }
+    }
+    if (auto dm = root["default_machine"]) {
+      std::string m;
+      if (read_machine(dm, file, "'default_machine'", m)) {
+        default_machine = m;
+        default_where_[m] = at(file, dm);
+      }
     }
     if (auto inc = root["include"]) {
       std::vector<YAML::Node> items;
@@ -284,7 +340,7 @@ class Loader {
         }
         fs::path p = i.as<std::string>();
         if (p.is_relative()) p = fs::path(file).parent_path() / p;
-        load_file(p.string(), at(file, i), out);
+        load_file(p.string(), at(file, i), out, default_machine);
       }
     }
     QueuePolicy policy = QueuePolicy::Block;
@@ -304,11 +360,12 @@ class Loader {
         }
       }
     }
-    if (auto nodes = root["nodes"]) read_nodes(nodes, file, out);
+    if (auto nodes = root["nodes"]) read_nodes(nodes, file, out, default_machine);
     if (auto edges = root["edges"]) read_edges(edges, file, policy, depth, out);
   }
 
-  void read_nodes(const YAML::Node& nodes, const std::string& file, GraphDesc& out) {
+  void read_nodes(const YAML::Node& nodes, const std::string& file, GraphDesc& out,
+                  const std::string& default_machine) {
     if (!nodes.IsMap()) {
       diags_.error(at(file, nodes), "'nodes' is a map from node name to {plugin, params}");
       return;
@@ -341,6 +398,9 @@ class Loader {
             diags_.error(at(file, f.second), "thread of node '" + n.name + "' must be a name " +
                                                  "(letters, digits, '_' and '-'), e.g. " +
                                                  "thread: vision");
+        } else if (k == "machine") {
+          if (read_machine(f.second, file, "machine of node '" + n.name + "'", n.machine))
+            n.machine_where = at(file, f.second);
         } else if (k == "params") {
           if (!f.second.IsMap() && !f.second.IsNull()) {
             diags_.error(at(file, f.second), "'params' of node '" + n.name + "' is a map");
@@ -364,8 +424,12 @@ class Loader {
           }
         } else {
           diags_.error(at(file, f.first), "unknown key '" + k + "' in node '" + n.name +
-                                              "' (allowed: plugin, params, thread)");
+                                              "' (allowed: plugin, params, thread, machine)");
         }
+      }
+      if (n.machine.empty() && !default_machine.empty()) {
+        n.machine = default_machine;
+        n.machine_where = default_where_[default_machine];
       }
       if (n.plugin.empty()) {
         diags_.error(n.where, "node '" + n.name + "' has no 'plugin'; add plugin: NAME " +
@@ -466,6 +530,7 @@ class Loader {
   Diagnostics& diags_;
   std::set<std::string> active_;
   std::unordered_map<std::string, size_t> node_index_;
+  std::map<std::string, Location> default_where_;
 };
 
 }  // namespace
@@ -476,6 +541,18 @@ void require_nodes(const GraphDesc& g, size_t errors_before, Diagnostics& diags)
     diags.error({g.file, 1, 1}, "the graph has no nodes; add a 'nodes:' map of "
                                 "name: {plugin: NAME, params: {...}}");
 }
+
+/// The graph's name when the file gives none: its file name without the extension, with
+/// what a ROS name cannot hold turned into '_'.
+void default_name(GraphDesc& g) {
+  if (!g.name.empty()) return;
+  std::string stem = fs::path(g.file).stem().string();
+  for (auto& c : stem)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  if (stem.empty() || std::isdigit(static_cast<unsigned char>(stem[0]))) stem = "g" + stem;
+  g.name = stem;
+  g.name_where = {g.file, 1, 1};
+}
 }  // namespace
 
 GraphDesc load_graph_file(const std::string& path, Diagnostics& diags) {
@@ -484,6 +561,7 @@ GraphDesc load_graph_file(const std::string& path, Diagnostics& diags) {
   size_t before = diags.items().size();
   Loader(diags).load_file(path, Location{}, g);
   require_nodes(g, before, diags);
+  default_name(g);
   return g;
 }
 
@@ -495,6 +573,7 @@ GraphDesc load_graph_string(const std::string& yaml, const std::string& name, Di
   YAML::Node root;
   if (loader.parse(yaml, name, root)) loader.read_root(root, name, g);
   require_nodes(g, before, diags);
+  default_name(g);
   return g;
 }
 

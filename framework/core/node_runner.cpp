@@ -177,6 +177,18 @@ void NodeRunner::fire_source() {
     finish();
     return;
   }
+  // So is a source whose every reader has ended: nothing it sends would be read (a DDS
+  // subscriber of a graph split across machines, once the nodes it feeds are done).
+  bool read = false, any_output = false;
+  for (const auto& port : outputs)
+    for (const EdgeQueue* q : port) {
+      any_output = true;
+      read = read || !q->abandoned();
+    }
+  if (any_output && !read) {
+    finish();
+    return;
+  }
   run_process();
   if (ctx_.finished()) finish();
 }

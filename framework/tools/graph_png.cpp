@@ -15,7 +15,8 @@ namespace tether::cli {
 namespace {
 
 const cv::Scalar kBackground(255, 255, 255), kFill(250, 242, 232), kBorder(51, 51, 51),
-    kText(20, 20, 20), kPlugin(85, 85, 85), kEdge(85, 85, 85), kLabel(68, 68, 68);
+    kText(20, 20, 20), kPlugin(85, 85, 85), kEdge(85, 85, 85), kLabel(68, 68, 68),
+    kBand(252, 248, 244), kBandBorder(168, 95, 31), kDds(168, 95, 31);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 struct Box {
@@ -169,16 +170,35 @@ GraphPicture draw_graph(const Graph& g, double scale) {
       for (size_t j = 0; j < r.size(); ++j) pos[r[j]->index] = static_cast<double>(j);
     }
   }
-  // Coordinates: columns left to right, each centred vertically.
-  std::vector<double> col_h;
-  double tallest = 0;
-  for (auto& r : ranks) {
-    double h = row_gap * (static_cast<double>(r.size()) - 1);
-    for (Box* b : r) h += b->h;
-    col_h.push_back(h);
-    tallest = std::max(tallest, h);
-  }
   const double label_h = pen.height() + 4 * scale;
+  // A graph split across machines: a band per machine, one above the other, its nodes in the
+  // columns they would have anyway; edges between bands are the DDS topics.
+  const size_t nbands = std::max<size_t>(g.machines.size(), 1);
+  std::vector<size_t> band(boxes.size(), 0);
+  for (size_t i = 0; i < boxes.size(); ++i)
+    for (size_t m = 0; m < g.machines.size(); ++m)
+      if (g.nodes[i].desc.machine == g.machines[m]) band[i] = m;
+  for (auto& r : ranks)
+    std::stable_sort(r.begin(), r.end(),
+                     [&](const Box* a, const Box* b) { return band[a->index] < band[b->index]; });
+  const double title_h = g.machines.empty() ? 0 : pen.height() + 12 * scale,
+               band_gap = g.machines.empty() ? 0 : 40 * scale;
+  // Coordinates: columns left to right, each centred vertically in its band.
+  std::vector<std::vector<double>> col_h(nbands, std::vector<double>(ranks.size(), 0));
+  std::vector<double> tallest(nbands, 0), band_top(nbands, 0);
+  for (size_t k = 0; k < ranks.size(); ++k) {
+    std::vector<int> count(nbands, 0);
+    for (Box* b : ranks[k]) {
+      col_h[band[b->index]][k] += b->h + (count[band[b->index]]++ ? row_gap : 0);
+    }
+    for (size_t m = 0; m < nbands; ++m) tallest[m] = std::max(tallest[m], col_h[m][k]);
+  }
+  double top = pad + label_h;
+  for (size_t m = 0; m < nbands; ++m) {
+    band_top[m] = top;
+    top += title_h + tallest[m] + band_gap;
+  }
+  auto crosses = [&](const GraphEdge& e) { return band[e.from] != band[e.to]; };
   auto label_of = [](const GraphEdge& e) {
     std::string text = e.type;
     if (e.desc.policy != QueuePolicy::Block) text += std::string(" ") + to_string(e.desc.policy);
@@ -189,24 +209,28 @@ GraphPicture draw_graph(const Graph& g, double scale) {
   for (const auto& e : g.edges)
     if (!e.desc.delayed && boxes[e.to].rank > boxes[e.from].rank)
       gap[boxes[e.from].rank] = std::max(gap[boxes[e.from].rank], pen.width(label_of(e), false, 0.9) + 30 * scale);
-  double x = pad;
+  double x = pad + (g.machines.empty() ? 0 : 10 * scale);
   for (size_t k = 0; k < ranks.size(); ++k) {
     double col_w = 0;
     for (Box* b : ranks[k]) col_w = std::max(col_w, b->w);
-    double y = pad + label_h + (tallest - col_h[k]) / 2;
+    std::vector<double> y(nbands);
+    for (size_t m = 0; m < nbands; ++m)
+      y[m] = band_top[m] + title_h + (tallest[m] - col_h[m][k]) / 2;
     for (Box* b : ranks[k]) {
       b->x = x + (col_w - b->w) / 2;
-      b->y = y;
-      y += b->h + row_gap;
+      b->y = y[band[b->index]];
+      y[band[b->index]] += b->h + row_gap;
     }
     x += col_w + gap[k];
   }
-  const double width = std::max(x - (ranks.empty() ? 0 : gap.back()) + pad, 2 * pad + 1);
-  double height = pad + label_h + tallest + pad;
+  const double width = std::max(x - (ranks.empty() ? 0 : gap.back()) + pad +
+                                    (g.machines.empty() ? 0 : 10 * scale),
+                                2 * pad + 1);
+  double height = top - band_gap + pad;
   // Feedback edges run back below the nodes: room for them and their labels.
   for (const auto& e : g.edges) {
     const Box &a = boxes[e.from], &b = boxes[e.to];
-    if (b.x <= a.x + a.w) height = std::max(height, std::max(a.y + a.h, b.y + b.h) + 34 * scale + label_h + pad);
+    if (b.x <= a.x + a.w && band[e.from] == band[e.to]) height = std::max(height, std::max(a.y + a.h, b.y + b.h) + 34 * scale + label_h + pad);
   }
 
   GraphPicture pic;
@@ -219,6 +243,14 @@ GraphPicture draw_graph(const Graph& g, double scale) {
     double x, y;
   };
   std::vector<Label> labels;
+  for (size_t bi = 0; bi < g.machines.size(); ++bi) {  // the machines' bands, under everything
+    const cv::Rect r(pt(pad / 2, band_top[bi] - 6 * scale),
+                     pt(width - pad / 2, band_top[bi] + title_h + tallest[bi] + 10 * scale));
+    cv::rectangle(m, r, kBand, cv::FILLED);
+    cv::rectangle(m, r, kBandBorder, line, cv::LINE_AA);
+    pen.text(m, g.machines[bi] + (g.machine == g.machines[bi] ? " (this process)" : ""),
+             pad / 2 + 8 * scale, band_top[bi] + pen.height() + 2 * scale, kBandBorder, true);
+  }
   for (const auto& e : g.edges) {
     const Box &a = boxes[e.from], &b = boxes[e.to];
     const double x1 = a.x + a.w, y1 = a.port_y(a.outs, e.desc.from_port);
@@ -240,8 +272,9 @@ GraphPicture draw_graph(const Graph& g, double scale) {
       lx = (x1 + x2) / 2;
       ly = std::max(a.y + a.h, b.y + b.h) + 24 * scale + label_h;
     }
-    polyline(m, curve, kEdge, line, e.desc.delayed, 6 * scale);
-    arrow_head(m, curve.back(), curve[curve.size() - 3], 9 * scale, kEdge);
+    const bool dds = crosses(e);
+    polyline(m, curve, dds ? kDds : kEdge, dds ? 2 * line : line, e.desc.delayed, 6 * scale);
+    arrow_head(m, curve.back(), curve[curve.size() - 3], 9 * scale, dds ? kDds : kEdge);
     labels.push_back({label_of(e), lx, ly});
   }
   for (const Box& b : boxes) {

@@ -30,6 +30,10 @@ struct NodeDesc {
   std::map<std::string, Location> param_locations;
   std::string thread;  ///< real-time scheduler: nodes naming one thread share it
   Location where;
+  /// The machine it runs on when the graph is split across machines (`machine: robot`, or the
+  /// file's `default_machine`); "" when the graph names no machines.
+  std::string machine;
+  Location machine_where;
 };
 
 struct EdgeDesc {
@@ -45,6 +49,12 @@ struct GraphDesc {
   std::vector<NodeDesc> nodes;
   std::vector<EdgeDesc> edges;
   std::string file;  ///< top-level file, for messages
+  /// `name:` of the top-level file, else its file name without extension: the <graph> of the
+  /// DDS topics of cross-machine edges (rt/tether/<graph>/<node>/<port>).
+  std::string name;
+  Location name_where;
+  /// Machines listed under `machines:` (optional); nodes may then name only these.
+  std::vector<std::pair<std::string, Location>> machines;
 
   /// Builder helpers for graphs made in code (tests, benchmarks).
   NodeDesc& add_node(const std::string& name, const std::string& plugin);
@@ -85,6 +95,12 @@ class Graph {
   std::vector<GraphEdge> edges;
   std::vector<int> topo_order;  ///< every node once, upstream first (delayed edges ignored)
 
+  std::string name;  ///< GraphDesc::name
+  /// The machines the nodes run on, in order of first mention (empty: one machine, unnamed).
+  std::vector<std::string> machines;
+  /// `machine` when this is one machine's part of a graph split across machines (--machine).
+  std::string machine;
+
   int find(const std::string& name) const;  ///< index of node `name`, -1 when none
   Node* node(const std::string& name) const;
   std::string to_dot() const;
@@ -98,6 +114,39 @@ class Graph {
 /// builds the graph. Returns null when anything is wrong; `diags` holds every problem.
 std::unique_ptr<Graph> load_graph(const std::string& path, const std::vector<std::string>& overrides,
                                   const PluginRegistry& registry, Diagnostics& diags);
+
+/// One output port read on other machines than its node's: a DDS topic, written by a
+/// ros2_publisher on the node's machine and read by a ros2_subscriber on each reading machine.
+struct MachineLink {
+  int node = -1, port = -1;  ///< the sending node and output (indices into Graph::nodes)
+  std::string from_machine;
+  std::vector<std::string> to_machines;
+  std::vector<int> edges;      ///< indices into Graph::edges: the edges that cross
+  std::string topic;           ///< ROS name: /tether/<graph>/<node>/<port> (DDS: rt/...)
+  std::string tether_type;     ///< what the edge carries
+  std::string ros_type;        ///< its ROS 2 form on the wire ("" when it has none)
+  std::string qos;             ///< "reliable" or "best_effort" (ros2_publisher/_subscriber)
+  size_t depth = 1;            ///< keep-last depth
+  QueuePolicy policy = QueuePolicy::Block;  ///< of the local edge into the publisher
+};
+
+/// The links of a graph whose nodes name machines (none when they don't). Edge types must be
+/// resolved (a built graph). A link whose type has no ROS 2 form keeps ros_type "".
+std::vector<MachineLink> machine_links(const Graph& g);
+
+/// The part of a built whole graph that runs on `machine`: its nodes, their edges among them,
+/// and for each cross-machine edge a ros2_publisher (sending side) or ros2_subscriber
+/// (receiving side) node in its place. Problems (an unknown machine, the ros2 plugins not
+/// loaded) go to `diags`; null then.
+std::unique_ptr<Graph> build_machine_graph(const GraphDesc& desc, const Graph& whole,
+                                           const std::string& machine,
+                                           const PluginRegistry& registry, Diagnostics& diags);
+
+/// load_graph, then the part of `machine` (empty: the whole graph, in one process).
+std::unique_ptr<Graph> load_graph_for_machine(const std::string& path,
+                                              const std::vector<std::string>& overrides,
+                                              const std::string& machine,
+                                              const PluginRegistry& registry, Diagnostics& diags);
 
 /// Checks a description against the registry and builds it. Every problem is reported at once;
 /// returns null when there was any.
