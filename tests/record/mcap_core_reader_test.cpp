@@ -127,7 +127,7 @@ TEST(McapCoreWriter, OurReaderAndPlayerReadItsChunkedLogs) {
   const std::string why = ensure_mcap_core();
   if (!why.empty()) GTEST_SKIP() << why;
   const std::string path = rtest::temp_path("written_by_mcap_core.mcap");
-  const std::string schema = std::string(TETHER_SOURCE_DIR) + "/plugins/record/schemas/tether/Target.json";
+  const std::string schema = std::string(TETHER_SOURCE_DIR) + "/framework/msgs/schemas/tether/Target.json";
   const Shell s = sh("NODE_PATH='" + kNpmDir + "/node_modules' node '" + std::string(TETHER_SOURCE_DIR) +
                      "/tests/record/mcap_core_write.js' '" + path + "' '" + schema + "'");
   ASSERT_EQ(s.status, 0) << s.out;
@@ -161,8 +161,8 @@ TEST(FoxgloveSchemas, ShippedCopiesAreTheNpmPackagesSchemas) {
                        "JSON.stringify(require(\"@foxglove/schemas/jsonschema\")." + std::string(name) +
                        ", null, 2) + \"\\n\")'");
     ASSERT_EQ(s.status, 0) << s.out;
-    EXPECT_EQ(s.out, rtest::slurp(std::string(TETHER_SOURCE_DIR) + "/plugins/record/schemas/foxglove/" +
+    EXPECT_EQ(s.out, rtest::slurp(std::string(TETHER_SOURCE_DIR) + "/framework/msgs/schemas/foxglove/" +
                                   name + ".json"))
-        << name << " differs from @foxglove/schemas 2.1.0; run plugins/record/schemas/foxglove/update.sh";
+        << name << " differs from @foxglove/schemas 2.1.0; run framework/msgs/schemas/foxglove/update.sh";
   }
 }
