@@ -71,7 +71,7 @@ set_target_properties(tether_cli PROPERTIES OUTPUT_NAME tether)
 target_link_libraries(tether_cli PRIVATE tether::tether tether::msgs CLI11::CLI11 spdlog::spdlog
   tether_tools_cli tether_colour_cli tether_detect_cli tether_eval_cli tether_fit_cli tether_record_cli tether_stereo_cli)
 # Commands of families that may be absent (hardware/, plugins/live).
-foreach(cli tether_hw_cli tether_sim_cli tether_live_cli)
+foreach(cli tether_hw_cli tether_sim_cli tether_live_cli tether_ros2_cli)
   if(TARGET ${cli})
     target_link_libraries(tether_cli PRIVATE ${cli})
   endif()

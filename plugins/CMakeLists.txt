@@ -14,6 +14,8 @@ add_subdirectory(filters)   # lib: tether_kalman_model; nodes: kalman_cv
 add_subdirectory(fit)       # lib: tether_fit_*; cli: fit (uses record, filters, control,
                             # framework's tether_plot)
 add_subdirectory(record)    # lib: tether_mcap; nodes: mcap_recorder, mcap_player; cli: log
+add_subdirectory(ros2)      # lib: tether_ros2 (Cyclone DDS); nodes: ros2_publisher,
+                            # ros2_subscriber; cli: ros2 list|echo, bench ros2
 add_subdirectory(sinks)     # nodes: overlay_video_writer, target_csv_writer
 add_subdirectory(sources)   # nodes: synthetic_person
 add_subdirectory(stereo)    # lib: tether_stereo; nodes: stereo_depth, stereo_camera, stereo_*_source;

@@ -11,6 +11,7 @@ packages=(
   clang libclang-rt-14-dev
   libtorch-dev
   libwebsocketpp-dev libasio-dev chromium
+  cyclonedds-dev cyclonedds-tools
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -22,5 +22,6 @@ add_dependencies(ros2_dds_test ros2_test_nodes tether_ros2_nodes tether_cli)
 gtest_discover_tests(ros2_dds_test
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES LABELS "dds"
-  ENVIRONMENT "TETHER_PLUGIN_PATH=${TETHER_PLUGIN_OUTPUT_DIR}:${ros2_test_plugins};CYCLONEDDS_URI=file://${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_loopback.xml"
+  ENVIRONMENT "TETHER_PLUGIN_PATH=${TETHER_PLUGIN_OUTPUT_DIR}:${ros2_test_plugins}"
+  ENVIRONMENT_MODIFICATION "CYCLONEDDS_URI=set:file://${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_loopback.xml"
   DISCOVERY_TIMEOUT 60)

@@ -2,6 +2,7 @@
 // to cyclonedds_loopback.xml. Each test process takes a domain of its own (from its pid), so
 // tests running side by side never see each other.
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -9,6 +10,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -79,9 +81,13 @@ struct RawPeer {
   ~RawPeer() {
     if (pp > 0) dds_delete(pp);
   }
+  std::map<dds_entity_t, const ddsi_sertype*> types;  // writer -> its topic's sertype
+  const ddsi_sertype* last_type = nullptr;
   dds_entity_t topic(const std::string& name, const std::string& type) {
     ddsi_sertype* st = make_raw_cdr_sertype(type);
-    return dds_create_topic_sertype(pp, name.c_str(), &st, nullptr, nullptr, nullptr);
+    const dds_entity_t t = dds_create_topic_sertype(pp, name.c_str(), &st, nullptr, nullptr, nullptr);
+    last_type = st;
+    return t;
   }
   static dds_qos_t* qos(bool reliable, bool transient_local, int depth) {
     dds_qos_t* q = dds_create_qos();
@@ -95,6 +101,7 @@ struct RawPeer {
     dds_qos_t* q = qos(reliable, tl, depth);
     const dds_entity_t w = dds_create_writer(pp, t, q, nullptr);
     dds_delete_qos(q);
+    types[w] = last_type;
     return w;
   }
   dds_entity_t reader(dds_entity_t t, bool reliable, bool tl = false, int depth = 10) {
@@ -103,12 +110,8 @@ struct RawPeer {
     dds_delete_qos(q);
     return r;
   }
-  static bool write(dds_entity_t w, const std::string& bytes) {
-    ddsi_sertype* st = nullptr;
-    // The writer's sertype: that of its topic.
-    const dds_entity_t t = dds_get_topic(w);
-    if (dds_get_entity_sertype(t, const_cast<const ddsi_sertype**>(&st)) < 0) return false;
-    return dds_writecdr(w, make_raw_cdr_serdata(st, bytes)) >= 0;
+  bool write(dds_entity_t w, const std::string& bytes) {
+    return dds_writecdr(w, make_raw_cdr_serdata(types.at(w), bytes)) >= 0;
   }
   static bool matched(dds_entity_t w) {
     dds_publication_matched_status_t s;
@@ -295,9 +298,9 @@ TEST(Ros2Dds, BadSamplesAreDroppedCountedAndTheGraphGoesOn) {
   v.linear = 0.5;
   v.angular = -0.25;
   const std::string good = twist->encode(ros2_test::packet(v), {}, {});
-  ASSERT_TRUE(RawPeer::write(w, good.substr(0, 20)));                       // truncated
-  ASSERT_TRUE(RawPeer::write(w, std::string("\x00\x07\x00\x00", 4) + good.substr(4)));  // encapsulation
-  ASSERT_TRUE(RawPeer::write(w, good));
+  ASSERT_TRUE(peer.write(w, good.substr(0, 20)));                       // truncated
+  ASSERT_TRUE(peer.write(w, std::string("\x00\x07\x00\x00", 4) + good.substr(4)));  // encapsulation
+  ASSERT_TRUE(peer.write(w, good));
   const bool arrived = wait_until([&] { return lines_of(out).size() >= 1; });
   rt.request_stop();
   run.join();
@@ -414,6 +417,9 @@ TEST(Ros2Processes, TwoTetherProcessesExchangeEveryMappedType) {
   }
   EXPECT_TRUE(uncovered.empty()) << "no test message for: " << ::testing::PrintToString(uncovered);
   ASSERT_FALSE(pairs.empty());
+  std::string list;
+  for (const auto& p : pairs) list += " " + p.tether_type + "=" + p.ros_type;
+  std::cout << "[ ros2 ] " << pairs.size() << " mappings:" << list << "\n";
 
   std::ostringstream send, recv;
   send << "nodes:\n";
