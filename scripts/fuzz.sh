@@ -7,7 +7,8 @@
 #   long (default, `make fuzz`): FUZZ_SECONDS (300) per target
 #   ci: 30 s per target (FUZZ_SECONDS overrides), for CI
 #   build: configure and build only
-# The targets: graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader.
+# The targets: graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader p2os_stream
+# visca_stream ros2_images ros2_motion ros2_detection ros2_tether_msgs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-long}
@@ -15,7 +16,8 @@ mode=${1:-long}
 dir=${FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${JOBS:-$(nproc)}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader p2os_stream visca_stream)
+[ ${#targets[@]} -gt 0 ] || targets=(graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader p2os_stream visca_stream
+  ros2_images ros2_motion ros2_detection ros2_tether_msgs)
 case $mode in
   long) seconds=${FUZZ_SECONDS:-300} ;;
   ci) seconds=${FUZZ_SECONDS:-30} ;;

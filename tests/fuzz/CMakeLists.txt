@@ -79,3 +79,8 @@ endif()
 if(TARGET tether_visca_protocol)
   tether_add_fuzz_target(visca_stream SOURCES visca_stream_fuzz.cpp LIBRARIES tether_visca_protocol)
 endif()
+# The CDR decoders of the framework's ROS 2 forms (framework/msgs/src/ros2_*.cpp), one target
+# per family; tests/fuzz/make_ros2_seeds.py writes their seeds from tests/ros2/cdr_vectors.json.
+foreach(family images motion detection tether_msgs)
+  tether_add_fuzz_target(ros2_${family} SOURCES ros2_${family}_fuzz.cpp LIBRARIES tether::msgs)
+endforeach()

@@ -16,9 +16,9 @@ namespace tether::ros2 {
 
 namespace {
 
-// Above this a sample is refused before any pixel is touched (a 16384 x 16384 image; the
+// Above this a sample is refused before any pixel is touched (8192 x 8192, 64 Mpx; the
 // bytes of a raw image are in the sample anyway, so this only bounds compressed ones).
-constexpr uint64_t kMaxPixels = uint64_t{1} << 28;
+constexpr uint64_t kMaxPixels = uint64_t{1} << 26;
 
 // ---- sensor_msgs/msg/Image ----------------------------------------------------------------
 
