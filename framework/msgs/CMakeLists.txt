@@ -11,9 +11,18 @@ add_custom_command(OUTPUT ${msgs_schemas_cpp}
   DEPENDS ${msgs_schema_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_schemas.cmake
   COMMENT "Embedding JSON schemas of the framework messages")
 
+# The .msg texts of the ROS 2 package ros2/tether_msgs, embedded as its types' definitions.
+file(GLOB msgs_ros2_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ros2/tether_msgs/msg/*.msg)
+set(msgs_ros2_cpp ${CMAKE_CURRENT_BINARY_DIR}/tether_msgs_embedded.cpp)
+add_custom_command(OUTPUT ${msgs_ros2_cpp}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/ros2/tether_msgs/msg -DOUT=${msgs_ros2_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_ros2_msgs.cmake
+  DEPENDS ${msgs_ros2_files} ${CMAKE_CURRENT_SOURCE_DIR}/embed_ros2_msgs.cmake
+  COMMENT "Embedding the tether_msgs ROS 2 message definitions")
+
 # Every source in src/: the JSON codecs and the ROS 2 ones (added by their own files).
 file(GLOB msgs_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(tether_msgs SHARED ${msgs_sources} ${msgs_schemas_cpp})
+add_library(tether_msgs SHARED ${msgs_sources} ${msgs_schemas_cpp} ${msgs_ros2_cpp})
 add_library(tether::msgs ALIAS tether_msgs)
 set_target_properties(tether_msgs PROPERTIES EXPORT_NAME msgs
   VERSION ${PROJECT_VERSION} SOVERSION ${TETHER_ABI_VERSION})
