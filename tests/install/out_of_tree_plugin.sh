@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs tether into a temporary prefix, checks the installed files' RUNPATHs, builds
 # docs/examples/out_of_tree_plugin against it with find_package(tether), and checks that the
-# installed CLI loads and runs the plugin; a plugin with an undefined symbol must not link.
+# installed CLI loads and runs the plugin, records its own message type and shows it in the
+# live view; a plugin with an undefined symbol must not link.
 set -euo pipefail
 build=$1
 src=$2
@@ -78,6 +79,70 @@ edges:
 YAML
 "$work/prefix/bin/tether" run "$work/graph.yaml" --deterministic 2>&1 | tee "$work/log" | tail -n 3
 grep -q "sink: 5 messages" "$work/log"
+
+# The package's own message type (BrightnessLevel, registered with TETHER_MESSAGE_CODECS) is
+# recorded by the installed mcap_recorder and read back by `tether log info --check`, with
+# nothing in tether told about it.
+cat > "$work/record.yaml" <<YAML
+nodes:
+  frames: {plugin: synthetic_person, params: {frames: 5, realtime: false}}
+  bright: {plugin: image_brightness, params: {min_level: 10}}
+  sink: {plugin: null_sink}
+  truth: {plugin: null_sink}
+  rec: {plugin: mcap_recorder, params: {path: $work/levels.mcap}}
+edges:
+  - frames.image -> bright.image
+  - bright.image -> sink.in
+  - frames.truth -> truth.in
+  - bright.level -> rec.in0
+YAML
+"$work/prefix/bin/tether" run "$work/record.yaml" --deterministic > "$work/record.log" 2>&1 \
+  || fail "recording the plugin's type: $(cat "$work/record.log")"
+"$work/prefix/bin/tether" log info "$work/levels.mcap" --check --json > "$work/levels.json" \
+  || fail "tether log info --check on the plugin's type: $(cat "$work/levels.json")"
+node -e '
+const info = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+const c = info.channels.find((c) => c.topic === "/in0");
+const want = {tether_type: "BrightnessLevel", schema: "acme.BrightnessLevel",
+              message_encoding: "json", messages: 5, decoded: 5, decode_errors: 0};
+for (const [k, v] of Object.entries(want))
+  if (!c || c[k] !== v) { console.error("FAIL: /in0 " + k + " is " + (c && c[k]) + ", not " + v +
+                                        ": " + JSON.stringify(info)); process.exit(1); }
+' "$work/levels.json"
+
+# The live view serves it too: its graph lists a channel for bright.level.
+cat > "$work/live.yaml" <<'YAML'
+nodes:
+  frames: {plugin: synthetic_person, params: {frames: 300, fps: 30}}
+  bright: {plugin: image_brightness}
+  sink: {plugin: null_sink}
+  levels: {plugin: null_sink}
+  truth: {plugin: null_sink}
+edges:
+  - frames.image -> bright.image
+  - bright.image -> sink.in
+  - bright.level -> levels.in
+  - frames.truth -> truth.in
+YAML
+"$work/prefix/bin/tether" run "$work/live.yaml" --live 0 > "$work/live.log" 2>&1 &
+live_pid=$!
+url=""
+for _ in $(seq 100); do
+  url=$(sed -n 's|.*live view: \(http://[0-9.:]*/\).*|\1|p' "$work/live.log" | head -n 1)
+  [ -n "$url" ] && break
+  sleep 0.1
+done
+[ -n "$url" ] || { kill "$live_pid"; fail "the live view gave no address: $(cat "$work/live.log")"; }
+curl -sf "${url}api/graph" > "$work/live_graph.json" || { kill "$live_pid"; fail "GET ${url}api/graph"; }
+kill -INT "$live_pid"; wait "$live_pid" || true
+node -e '
+const g = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+const out = g.nodes.find((n) => n.name === "bright").outputs.find((o) => o.name === "level");
+if (out.type !== "BrightnessLevel" || out.topic !== "/bright/level") {
+  console.error("FAIL: the live view has no channel for bright.level: " + JSON.stringify(out));
+  process.exit(1);
+}
+' "$work/live_graph.json"
 # The package's subcommand, from its own shared object: `tether` loads it before parsing, lists
 # it in --help and runs it.
 test -f "$work/plugin/plugins/libhello_brightness.so"

@@ -5,16 +5,19 @@
 #include <opencv2/imgproc.hpp>
 
 #include <tether/base64.hpp>
+#include <tether/framework_messages.hpp>
 #include <tether/json_messages.hpp>
 #include <tether/json_schemas.hpp>
 
 #include "packet_codec.hpp"
 #include "record_test_nodes.hpp"
 
+#include <algorithm>
 #include <set>
 
 using namespace tether::record;
 using namespace tether::msgs;
+using tether::CodecOptions;
 using nlohmann::json;
 
 TEST(Base64, MatchesRfc4648VectorsAndRejectsBadText) {
@@ -257,4 +260,100 @@ TEST(Schemas, SonarScanRoundTripsAndMatchesItsSchema) {
   EXPECT_EQ(channel_encoding("SonarScan", {}).schema_name, "tether.SonarScan");
   s.x.pop_back();  // a pose short: refused, not written wrong
   EXPECT_THROW(to_json(s, 9), CodecError);
+}
+
+// The framework's types are in the message registry with their JSON forms; what the recorder
+// writes is what the codecs give, byte for byte.
+TEST(Registry, EveryFrameworkTypeHasAJsonForm) {
+  tether::register_framework_messages();
+  tether::register_framework_messages();  // idempotent
+  const auto types = tether::MessageRegistry::global().json_types();
+  for (const char* t : {"Image", "DepthImage", "Target", "GroundTruth", "Window", "StateEstimate",
+                        "VelocityCommand", "PanTiltCommand", "OdometryPose", "FollowerState",
+                        "Path2D", "SonarScan"}) {
+    EXPECT_NE(std::find(types.begin(), types.end(), t), types.end()) << t;
+    EXPECT_TRUE(is_recordable(t)) << t;
+    EXPECT_TRUE(is_decodable(t)) << t;
+  }
+  EXPECT_EQ(recordable_types(), types);
+  EXPECT_FALSE(is_recordable("Empty"));
+  EXPECT_FALSE(is_recordable("StereoPair"));
+  tether::Image img;
+  img.pixels = crossing_frame();
+  img.encoding = "bgr8";
+  const auto p = tether::Packet::of(std::make_shared<const tether::Image>(img), 42);
+  EXPECT_EQ(encode_packet(p, {{"image_format", "png"}}),
+            image_to_json(img, 42, {ImageFormat::Png, 90, 1}).dump());
+  EXPECT_EQ(encode_packet(p, {{"image_format", "jpeg"}, {"jpeg_quality", "70"}}),
+            image_to_json(img, 42, {ImageFormat::Jpeg, 70, 1}).dump());
+  try {
+    encode_packet(tether::Packet::of(std::make_shared<const tether::Empty>(), 0));
+    ADD_FAILURE() << "an Empty was encoded";
+  } catch (const CodecError& e) {
+    EXPECT_NE(std::string(e.what()).find("'Empty' cannot be recorded"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("Target"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Registry, ChannelTypesComeFromMetadataElseTheSchema) {
+  auto type_of = [](const std::string& schema, std::map<std::string, std::string> meta = {}) {
+    McapChannel c;
+    c.metadata = std::move(meta);
+    McapSchema s;
+    s.name = schema;
+    return channel_tether_type(c, &s);
+  };
+  EXPECT_EQ(type_of("foxglove.CompressedImage"), "Image");
+  EXPECT_EQ(type_of("foxglove.RawImage"), "Image");  // not DepthImage, which writes it too
+  EXPECT_EQ(type_of("foxglove.Odometry"), "OdometryPose");
+  EXPECT_EQ(type_of("tether.Target"), "Target");
+  EXPECT_EQ(type_of("tether.SonarScan"), "SonarScan");
+  EXPECT_EQ(type_of("tether.Empty"), "");
+  EXPECT_EQ(type_of("acme.Unknown"), "");
+  EXPECT_EQ(type_of("foxglove.RawImage", {{"tether_type", "DepthImage"}}), "DepthImage");
+  McapChannel none;
+  EXPECT_EQ(channel_tether_type(none, nullptr), "");
+}
+
+TEST(Registry, ImageOptionsAreCodecOptionsByName) {
+  EXPECT_EQ(channel_encoding("Image", {}).schema_name, "foxglove.CompressedImage");
+  EXPECT_EQ(channel_encoding("Image", {{"image_format", "png"}}).schema_name,
+            "foxglove.CompressedImage");
+  EXPECT_EQ(channel_encoding("Image", {{"image_format", "raw"}}).schema_name, "foxglove.RawImage");
+  EXPECT_EQ(channel_encoding("DepthImage", {{"image_format", "jpeg"}}).schema_name,
+            "foxglove.RawImage");
+  const ImageEncodeOptions o = image_options({{"image_format", "raw"}, {"png_level", "9"}});
+  EXPECT_EQ(o.format, ImageFormat::Raw);
+  EXPECT_EQ(o.png_level, 9);
+  EXPECT_EQ(o.jpeg_quality, 90);
+  const ImageEncodeOptions back = image_options(codec_options({ImageFormat::Png, 55, 3}));
+  EXPECT_EQ(back.format, ImageFormat::Png);
+  EXPECT_EQ(back.jpeg_quality, 55);
+  EXPECT_EQ(back.png_level, 3);
+  for (const CodecOptions& bad : {CodecOptions{{"image_format", "gif"}},
+                                  CodecOptions{{"jpeg_quality", "0"}},
+                                  CodecOptions{{"jpeg_quality", "high"}},
+                                  CodecOptions{{"jpeg_quality", "90%"}},
+                                  CodecOptions{{"png_level", "10"}}}) {
+    try {
+      image_options(bad);
+      ADD_FAILURE() << bad.begin()->first << " = " << bad.begin()->second << " was taken";
+    } catch (const CodecError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad.begin()->first), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(channel_encoding("Image", {{"image_format", "gif"}}), CodecError);
+}
+
+// A field of the wrong kind deep in a message (the JSON library's own error) is a CodecError
+// too, so a reader catches one type for every bad message.
+TEST(Registry, JsonLibraryErrorsAreCodecErrors) {
+  tether::Image img;
+  img.pixels = crossing_frame();
+  json j = image_to_json(img, 7, {ImageFormat::Png, 90, 1});
+  j["tether_encoding"] = 5;
+  EXPECT_THROW(decode_packet("Image", j.dump(), 0), CodecError);
+  EXPECT_THROW(decode_packet("Target", "[1, 2]", 0), CodecError);
+  EXPECT_THROW(decode_packet("Target", "", 0), CodecError);
 }
