@@ -109,10 +109,10 @@ std::size_t Reader::sequence_length(const char* field, std::size_t min_element_s
     const bool primitive = min_element_size == 2 || min_element_size == 4 || min_element_size == 8;
     const std::size_t pad = primitive ? padding(pos_, min_element_size) : 0;
     if (pad > remaining() || static_cast<uint64_t>(n) > (remaining() - pad) / min_element_size)
-      fail(fmt::format("sequence '{}' length {} (at byte {}) is past the end: {} elements of at "
-                       "least {} bytes need {} bytes, {} are left",
-                       field, n, at, n, min_element_size,
-                       static_cast<uint64_t>(n) * min_element_size + pad, remaining()));
+      fail(fmt::format("sequence '{}' length {} (at byte {}) is past the end: its elements "
+                       "need at least {} bytes, {} are left",
+                       field, n, at, static_cast<uint64_t>(n) * min_element_size + pad,
+                       remaining()));
   }
   return n;
 }
