@@ -3,11 +3,13 @@
 # The messages' JSON forms are not here: each type registers its own in the MessageRegistry
 # (the framework's in framework/msgs, a plugin's beside its type), and packet_codec looks them up.
 add_library(tether_mcap STATIC
-  lib/mcap_format.cpp lib/mcap_writer.cpp lib/mcap_reader.cpp lib/packet_codec.cpp)
+  lib/mcap_format.cpp lib/mcap_writer.cpp lib/mcap_reader.cpp lib/packet_codec.cpp
+  lib/rosbag2.cpp)
 target_include_directories(tether_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(tether_mcap PUBLIC tether::tether tether::msgs nlohmann_json::nlohmann_json)
+target_link_libraries(tether_mcap PRIVATE yaml-cpp)  # rosbag2's metadata.yaml
 
-# zstd-compressed chunks (written by other tools) are read when libzstd is there (libzstd-dev).
+# zstd chunks (the recorder's default) are written and read with libzstd (libzstd-dev).
 find_path(ZSTD_INCLUDE_DIR zstd.h)
 find_library(ZSTD_LIBRARY zstd)
 if(ZSTD_INCLUDE_DIR AND ZSTD_LIBRARY)
@@ -15,8 +17,7 @@ if(ZSTD_INCLUDE_DIR AND ZSTD_LIBRARY)
   target_include_directories(tether_mcap PRIVATE ${ZSTD_INCLUDE_DIR})
   target_link_libraries(tether_mcap PRIVATE ${ZSTD_LIBRARY})
 endif()
-# lz4-compressed chunks (LZ4 frames, as @mcap/core and the mcap CLI write) when liblz4 is there
-# (liblz4-dev).
+# lz4 chunks (LZ4 frames, as @mcap/core and the mcap CLI write) with liblz4 (liblz4-dev).
 find_path(LZ4_INCLUDE_DIR lz4frame.h)
 find_library(LZ4_LIBRARY lz4)
 if(LZ4_INCLUDE_DIR AND LZ4_LIBRARY)

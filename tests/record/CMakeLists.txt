@@ -6,6 +6,8 @@ if(ZSTD_INCLUDE_DIR AND ZSTD_LIBRARY)  # found by plugins/record: build zstd chu
   target_include_directories(record_file_test PRIVATE ${ZSTD_INCLUDE_DIR})
   target_link_libraries(record_file_test PRIVATE ${ZSTD_LIBRARY})
 endif()
+# Chunked, indexed, compressed logs and rosbag2 bags (McapWriter, BagWriter).
+tether_add_test(record_chunked_test SOURCES mcap_chunked_test.cpp LIBRARIES tether_mcap yaml-cpp)
 # record_test_nodes.cpp makes its frames with OpenCV's imgproc.
 tether_add_test(record_codec_test SOURCES codec_test.cpp record_test_nodes.cpp
   LIBRARIES tether_mcap opencv_imgproc)
@@ -31,6 +33,12 @@ add_dependencies(record_crash_test record_crash_child tether_record)
 tether_add_test(record_mcap_core_test SOURCES mcap_core_reader_test.cpp record_test_nodes.cpp
   LIBRARIES tether_mcap opencv_imgproc)
 add_dependencies(record_mcap_core_test tether_record)
+
+# rosbag2 bags: profile ros2 decoded by @foxglove/rosmsg2-serialization, npm-written bags played
+# (npm installs into <build>/record-npm-ros2).
+tether_add_test(record_ros2_bag_test SOURCES ros2_bag_test.cpp record_test_nodes.cpp
+  LIBRARIES tether_mcap yaml-cpp)
+add_dependencies(record_ros2_bag_test tether_record)
 
 # The shipped graphs (graphs/record_track_video.yaml, graphs/replay_kalman.yaml) on vtest.avi.
 tether_add_test(record_graphs_test SOURCES record_graphs_test.cpp LIBRARIES tether_mcap)

@@ -3,10 +3,23 @@
 // Message payloads are parsed as JSON and checked against the required fields of their
 // channel's JSON schema; image data is base64-decoded and its JPEG/PNG signature or its raw
 // size checked.
-// Usage: node mcap_core_check.js FILE   (NODE_PATH must reach @mcap/core)
+// Compressed chunks are read with the codecs @mcap/core's users plug in (lz4js,
+// @foxglove/wasm-zstd); the indexed reader then reads every message through the chunk indexes
+// (and a time range through them, the seek a player does).
+// Usage: node mcap_core_check.js FILE   (NODE_PATH must reach @mcap/core, lz4js, wasm-zstd)
 "use strict";
 const fs = require("fs");
 const { McapStreamReader, McapIndexedReader } = require("@mcap/core");
+
+async function decompressHandlers() {
+  const lz4 = require("lz4js");
+  const zstd = require("@foxglove/wasm-zstd");
+  await zstd.isLoaded;
+  return {
+    lz4: (data, size) => lz4.decompress(data, Number(size)),
+    zstd: (data, size) => zstd.decompress(data, Number(size)),
+  };
+}
 
 function checkRequired(schema, value, path, errors) {
   if (!schema || typeof schema !== "object") return;
@@ -24,7 +37,8 @@ async function main() {
   const out = { records: {}, messages: {}, total: 0, done: false, errors: [], images: 0, raw_images: 0 };
   const schemas = new Map();
   const channels = new Map();
-  const reader = new McapStreamReader({ validateCrcs: true });
+  const handlers = await decompressHandlers();
+  const reader = new McapStreamReader({ validateCrcs: true, decompressHandlers: handlers });
   reader.append(bytes);
   try {
     for (let rec; (rec = reader.nextRecord()); ) {
@@ -68,7 +82,7 @@ async function main() {
       read: async (offset, size) => bytes.subarray(Number(offset), Number(offset + size)),
     };
     try {
-      const indexed = await McapIndexedReader.Initialize({ readable });
+      const indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers: handlers });
       const st = indexed.statistics;
       out.statistics = {
         messageCount: Number(st.messageCount),
@@ -81,6 +95,29 @@ async function main() {
         ),
       };
       out.library = indexed.header.library;
+      // Every message again, through the chunk indexes and message indexes, in log-time order.
+      out.chunk_indexes = indexed.chunkIndexes.length;
+      out.chunk_compressions = {};
+      for (const ci of indexed.chunkIndexes)
+        out.chunk_compressions[ci.compression || "none"] = (out.chunk_compressions[ci.compression || "none"] || 0) + 1;
+      let n = 0, last = -1n, ordered = true;
+      for await (const m of indexed.readMessages()) {
+        if (m.logTime < last) ordered = false;
+        last = m.logTime;
+        n++;
+      }
+      out.indexed_total = n;
+      out.indexed_ordered = ordered;
+      // A seek: the middle third of the time range, read through the index alone.
+      const t0 = st.messageStartTime, t1 = st.messageEndTime;
+      const from = t0 + (t1 - t0) / 3n, to = t0 + (2n * (t1 - t0)) / 3n;
+      let inRange = 0, outside = 0;
+      for await (const m of indexed.readMessages({ startTime: from, endTime: to })) {
+        if (m.logTime < from || m.logTime > to) outside++;
+        inRange++;
+      }
+      out.seek = { start: from.toString(), end: to.toString(), messages: inRange, outside };
+      out.metadata = indexed.metadataIndexes.map((m) => m.name);
     } catch (e) {
       out.errors.push(`indexed reader: ${e.message}`);
     }

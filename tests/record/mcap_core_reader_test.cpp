@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -26,17 +27,27 @@ using tether_test::sh;
 
 // Empty when @mcap/core is ready, else why it is not (node or the npm registry unreachable).
 std::string ensure_mcap_core() {
-  const std::string ready = "node_modules/@mcap/core/package.json";
-  const std::string ready2 = "node_modules/@foxglove/schemas/package.json";
-  if (fs::exists(kNpmDir + "/" + ready) && fs::exists(kNpmDir + "/" + ready2)) return "";
+  // The chunk codecs too: the recorder compresses its chunks (zstd by default).
+  const std::vector<std::string> ready = {
+      "node_modules/@mcap/core/package.json", "node_modules/@foxglove/schemas/package.json",
+      "node_modules/lz4js/package.json", "node_modules/@foxglove/wasm-zstd/package.json"};
+  auto all_there = [&] {
+    for (const std::string& r : ready)
+      if (!fs::exists(kNpmDir + "/" + r)) return false;
+    return true;
+  };
+  if (all_there()) return "";
   if (sh("node --version").status != 0) return "node is not installed";
   fs::create_directories(kNpmDir);
+  std::string test;
+  for (const std::string& r : ready) test += (test.empty() ? "" : " && ") + std::string("[ -e ") + r + " ]";
   // flock: test cases may run in parallel and must not install twice at once.
-  const Shell s = sh("cd '" + kNpmDir + "' && flock install.lock sh -c '[ -e " + ready + " ] && [ -e " +
-                     ready2 + " ] || timeout 300 npm install --no-audit --no-fund --no-save "
-                     "--loglevel=error @mcap/core@2 @foxglove/schemas@2.1.0'");
-  if (s.status != 0 || !fs::exists(kNpmDir + "/" + ready) || !fs::exists(kNpmDir + "/" + ready2))
-    return "npm could not install @mcap/core and @foxglove/schemas (registry unreachable?): " + s.out;
+  const Shell s = sh("cd '" + kNpmDir + "' && flock install.lock sh -c '" + test +
+                     " || timeout 300 npm install --no-audit --no-fund --no-save --loglevel=error "
+                     "@mcap/core@2 @foxglove/schemas@2.1.0 lz4js@0.2.0 @foxglove/wasm-zstd@1.0.1'");
+  if (s.status != 0 || !all_there())
+    return "npm could not install @mcap/core, @foxglove/schemas, lz4js and @foxglove/wasm-zstd "
+           "(registry unreachable?): " + s.out;
   return "";
 }
 
@@ -54,14 +65,15 @@ json check_with_mcap_core(const std::string& path) {
   }
 }
 
-void record(const std::string& path, const std::string& format, int frames) {
+void record(const std::string& path, const std::string& format, int frames,
+            const std::string& more_params = "") {
   rtest::script() = rtest::make_script(frames);
   rtest::fail_after() = -1;
   std::string yaml =
       "nodes:\n  src: {plugin: rt_script_source}\n  rec: {plugin: mcap_recorder, params: {path: '" +
-      path + "', image_format: " + format +
-      ", topics: '/camera,/depth,/target,/window,/estimate,/velocity,/pantilt,/odometry,"
-      "/truth'}}\nedges:\n";
+      path + "', image_format: " + format + more_params +
+      ", topics: [/camera, /depth, /target, /window, /estimate, /velocity, /pantilt, /odometry,"
+      " /truth]}}\nedges:\n";
   for (int p = 0; p < rtest::kPorts; ++p)
     yaml += std::string("  - src.") + rtest::port_name(p) + " -> rec.in" + std::to_string(p) + "\n";
   std::string err;
@@ -84,6 +96,11 @@ TEST_P(McapCoreReader, ReadsEveryRecordAndMessageOfOurLog) {
   EXPECT_TRUE(out["errors"].empty()) << out.dump(2);
   EXPECT_TRUE(out["done"].get<bool>()) << out.dump(2);
   EXPECT_EQ(out["total"], ours.messages().size());
+  // The indexed reader found the chunk indexes and read every message through them.
+  EXPECT_EQ(out["indexed_total"], ours.messages().size()) << out.dump(2);
+  EXPECT_TRUE(out["indexed_ordered"].get<bool>());
+  EXPECT_GE(out["chunk_indexes"].get<int>(), 1);
+  EXPECT_EQ(out["chunk_compressions"]["zstd"], out["chunk_indexes"]);
   EXPECT_EQ(out["records"]["Header"], 1);
   EXPECT_EQ(out["records"]["Footer"], 1);
   EXPECT_EQ(out["records"]["DataEnd"], 1);
@@ -106,6 +123,39 @@ TEST_P(McapCoreReader, ReadsEveryRecordAndMessageOfOurLog) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ImageFormats, McapCoreReader, ::testing::Values("jpeg", "png", "raw"));
+
+// Each chunk compression the recorder writes, with small chunks so that there are many: the
+// indexed reader finds every chunk index, reads every message through them in log-time order,
+// and a seek to the middle third gives exactly the messages of that range.
+class McapCoreIndexed : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(McapCoreIndexed, FindsTheIndexOfEachCompression) {
+  const std::string why = ensure_mcap_core();
+  if (!why.empty()) GTEST_SKIP() << why;
+  const std::string path = rtest::temp_path("core_indexed_" + GetParam() + ".mcap");
+  record(path, "raw", 12, ", compression: " + GetParam() + ", chunk_size: 65536");
+  const tether::record::McapReader ours(path);
+  ASSERT_TRUE(ours.status().complete) << ours.status().problem;
+  ASSERT_EQ(ours.chunk_compressions().size(), 1u);
+  const uint64_t chunks = ours.chunk_compressions().at(GetParam());
+  EXPECT_GE(chunks, 3u);
+
+  const json out = check_with_mcap_core(path);
+  EXPECT_TRUE(out["errors"].empty()) << out.dump(2);
+  EXPECT_EQ(out["chunk_indexes"], chunks) << out.dump(2);
+  EXPECT_EQ(out["chunk_compressions"][GetParam()], chunks);
+  EXPECT_EQ(out["indexed_total"], ours.messages().size());
+  EXPECT_TRUE(out["indexed_ordered"].get<bool>());
+  const uint64_t from = std::stoull(out["seek"]["start"].get<std::string>());
+  const uint64_t to = std::stoull(out["seek"]["end"].get<std::string>());
+  size_t want = 0;
+  for (const auto& m : ours.messages()) want += m.log_time >= from && m.log_time <= to;
+  EXPECT_GT(want, 0u);
+  EXPECT_EQ(out["seek"]["messages"], want);
+  EXPECT_EQ(out["seek"]["outside"], 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Compressions, McapCoreIndexed, ::testing::Values("zstd", "lz4", "none"));
 
 TEST(McapCoreReaderTruncated, ReadsTheSameReadablePrefixAsOurReader) {
   const std::string why = ensure_mcap_core();

@@ -300,7 +300,7 @@ std::string chunked_copy(const std::string& path, size_t per_chunk) {
 // not match, then replayed every message, the damaged one too.
 TEST(Player, ADamagedUnchunkedLogIsRefusedUnlessUnverifiedMessagesAreAskedFor) {
   const std::string path = rtest::temp_path("good.mcap");
-  record(rtest::make_script(8), path);
+  record(rtest::make_script(8), path, "png, flush: true");  // unchunked: one data CRC only
   std::string bytes = rtest::slurp(path);
   McapReader good(path);
   const uint64_t at = digit_in_a_middle_target(good);
@@ -327,7 +327,7 @@ TEST(Player, ADamagedUnchunkedLogIsRefusedUnlessUnverifiedMessagesAreAskedFor) {
 
 TEST(Player, ADamagedChunkedLogReplaysOnlyTheChunksBeforeTheDamage) {
   const std::string path = rtest::temp_path("flat.mcap");
-  record(rtest::make_script(8), path);
+  record(rtest::make_script(8), path, "png, flush: true");  // unchunked, chunked below
   const size_t per_chunk = 10;
   std::string bytes = chunked_copy(path, per_chunk);
   const std::string chunked = rtest::temp_path("chunked.mcap");
