@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <cctype>
 #include <sstream>
 
 #include "cdr.hpp"
@@ -155,6 +156,48 @@ TEST(Ros2Definitions, TetherMsgsAreTheFilesOfTheRos2Package) {
   }
 }
 
+TEST(Ros2Definitions, TheRos2PackageBuildsEveryMsgFileItShips) {
+  namespace fs = std::filesystem;
+  const std::string pkg = kSource + "/ros2/tether_msgs";
+  const std::string xml = read_file(pkg + "/package.xml");
+  for (const char* needle : {"<package format=\"3\">", "<name>tether_msgs</name>",
+                             "<buildtool_depend>rosidl_default_generators</buildtool_depend>",
+                             "<depend>std_msgs</depend>",
+                             "<exec_depend>rosidl_default_runtime</exec_depend>",
+                             "<member_of_group>rosidl_interface_packages</member_of_group>",
+                             "<build_type>ament_cmake</build_type>"})
+    EXPECT_NE(xml.find(needle), std::string::npos) << needle;
+  const std::string cmake = read_file(pkg + "/CMakeLists.txt");
+  EXPECT_NE(cmake.find("rosidl_generate_interfaces(${PROJECT_NAME}"), std::string::npos);
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(pkg + "/msg")) {
+    const std::string name = e.path().stem().string();
+    SCOPED_TRACE(name);
+    ++files;
+    EXPECT_NE(cmake.find("\"msg/" + name + ".msg\""), std::string::npos);
+    // Each has a tether type of the same name that reads and writes it.
+    const auto* c = form(name, "tether_msgs/msg/" + name);
+    ASSERT_NE(c, nullptr);
+    // rosidl's rules: field names lower case, constants upper case.
+    std::istringstream lines(read_file(e.path().string()));
+    for (std::string line; std::getline(lines, line);) {
+      line = line.substr(0, line.find('#'));
+      std::istringstream words(line);
+      std::string type, field;
+      if (!(words >> type >> field)) continue;
+      const std::string id = field.substr(0, field.find('='));
+      const bool constant = field.find('=') != std::string::npos;
+      for (char ch : id)
+        EXPECT_TRUE(constant ? (std::isupper(static_cast<unsigned char>(ch)) || ch == '_' ||
+                                std::isdigit(static_cast<unsigned char>(ch)))
+                             : (std::islower(static_cast<unsigned char>(ch)) || ch == '_' ||
+                                std::isdigit(static_cast<unsigned char>(ch))))
+            << line;
+    }
+  }
+  EXPECT_EQ(files, 5u);
+}
+
 TEST(Ros2Forms, EveryMappedTypeHasItsForms) {
   tether::register_framework_messages();
   const auto& reg = tether::MessageRegistry::global();
@@ -226,6 +269,18 @@ TEST(Ros2Images, CompressedPngIsLosslessAndJpegClose) {
   EXPECT_EQ(cv::norm(mb->pixels, mono.pixels, cv::NORM_INF), 0);
 
   EXPECT_ERROR(c->encode(packet(img), {kStamp, ""}, {{"image_format", "raw"}}), "not compressed");
+  // 16-bit mono goes out as a 16-bit PNG; tether reads it back as mono8 (value / 256).
+  tether::Image m16;
+  m16.pixels = cv::Mat(2, 2, CV_16UC1, cv::Scalar(0x1234));
+  m16.encoding = "mono16";
+  const std::string s16 = c->encode(packet(m16), {kStamp, ""}, {{"image_format", "png"}});
+  tether::cdr::Reader r16(s16, "t");
+  r16.i32("s");
+  r16.u32("n");
+  r16.string("f");
+  EXPECT_EQ(r16.string("format"), "mono16; png compressed ");
+  EXPECT_EQ(c->decode(s16, nullptr).as<tether::Image>()->pixels.at<uint8_t>(1, 1), 0x12);
+  EXPECT_ERROR(c->encode(packet(m16), {kStamp, ""}, {}), "cannot be sent as jpeg");
 }
 
 TEST(Ros2Images, RgbImagesAreSentAsRgbAndReadAsBgr) {

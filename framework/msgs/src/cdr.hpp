@@ -49,6 +49,8 @@ class Writer {
   void sequence_length(std::size_t n);
   /// uint8[] / byte[]: count and the bytes.
   void bytes(const void* data, std::size_t n);
+  /// Room for `n` more bytes (an image's data), so a large sample is not copied as it grows.
+  void reserve(std::size_t n) { buf_.reserve(buf_.size() + n + 8); }
   /// Bytes appended as they are, with no alignment (a uint8[]'s data after its count).
   void raw(const void* data, std::size_t n) { buf_.append(static_cast<const char*>(data), n); }
   /// T[] of a primitive: count and the elements.

@@ -38,6 +38,7 @@ void write_raw(cdr::Writer& w, const Ros2Header& h, const cv::Mat& pixels,
   w.string(encoding);
   w.u8(0);  // is_bigendian
   const size_t row = static_cast<size_t>(pixels.cols) * pixels.elemSize();
+  w.reserve(row * static_cast<size_t>(pixels.rows));
   w.u32(static_cast<uint32_t>(row));
   w.sequence_length(row * static_cast<size_t>(pixels.rows));
   for (int r = 0; r < pixels.rows; ++r) w.raw(pixels.ptr(r), row);
@@ -352,6 +353,7 @@ void register_images(MessageRegistry& registry) {
           throw CodecError("sensor_msgs/msg/CompressedImage: OpenCV could not encode the image");
         // compressed_image_transport's format: "<encoding>; <codec> compressed <pixfmt>", the
         // coded pixel format only for colour images.
+        w.reserve(buf.size());
         write_header(w, h.stamp_ns, h.frame_id);
         w.string(fmt::format("{}; {} compressed {}", original, jpeg ? "jpeg" : "png",
                              ch == 3 ? "bgr8" : ""));
