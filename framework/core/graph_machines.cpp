@@ -168,9 +168,9 @@ void check_machines(const GraphDesc& desc, Graph& g, Diagnostics& diags) {
       } else if (l.ros_type.empty()) {
         diags.error(e.desc.where,
                     label + ", but its type " + l.tether_type + " has no ROS 2 form to go " +
-                        "over DDS as (`tether ros2 types` lists those that have); put both " +
-                        "nodes on one machine, or register a ROS 2 form of " + l.tether_type +
-                        " (MessageRegistry::add_ros2, docs/ros2.md)");
+                        "over DDS as (docs/ros2.md lists the mapped types); put both nodes " +
+                        "on one machine, or register a ROS 2 form of " + l.tether_type +
+                        " (MessageRegistry::add_ros2)");
       }
     }
   }
