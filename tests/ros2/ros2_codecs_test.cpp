@@ -299,6 +299,26 @@ TEST(Ros2Images, RgbImagesAreSentAsRgbAndReadAsBgr) {
   EXPECT_EQ(cv::norm(p.as<tether::Image>()->pixels, bgr, cv::NORM_INF), 0);
 }
 
+TEST(Ros2Images, AViewIntoALargerImageIsSentWithoutItsNeighbours) {
+  const tether::Image whole = colour_image();
+  tether::Image roi;
+  roi.pixels = whole.pixels(cv::Rect(5, 7, 11, 13));  // not continuous
+  ASSERT_FALSE(roi.pixels.isContinuous());
+  const auto* c = form("Image", "sensor_msgs/msg/Image");
+  ASSERT_NE(c, nullptr);
+  const std::string s = c->encode(packet(roi), {kStamp, ""}, {});
+  auto back = c->decode(s, nullptr).as<tether::Image>();
+  EXPECT_EQ(back->pixels.size(), cv::Size(11, 13));
+  EXPECT_EQ(cv::norm(back->pixels, roi.pixels, cv::NORM_INF), 0);
+  tether::DepthImage d;
+  cv::Mat full(20, 30, CV_32FC1);
+  cv::randu(full, 0.f, 10.f);
+  d.depth = full(cv::Rect(3, 4, 5, 6));
+  const auto* dc = form("DepthImage", "sensor_msgs/msg/Image");
+  auto db = dc->decode(dc->encode(packet(d), {kStamp, ""}, {}), nullptr).as<tether::DepthImage>();
+  EXPECT_EQ(cv::norm(db->depth, d.depth, cv::NORM_INF), 0);
+}
+
 TEST(Ros2Images, CameraInfoOfAnImageAndBack) {
   tether::Image img = colour_image();
   const auto* out = form("Image", "sensor_msgs/msg/CameraInfo");
