@@ -567,8 +567,10 @@ Writer::~Writer() {
   if (domain_) domain_->remove_local(gid_);
 }
 
-bool Writer::write(std::string_view sample) {
-  ddsi_serdata* d = make_raw_cdr_serdata(sertype_, sample);
+bool Writer::write(std::string_view sample) { return write(std::string(sample)); }
+
+bool Writer::write(std::string&& sample) {
+  ddsi_serdata* d = make_raw_cdr_serdata(sertype_, std::move(sample));
   if (!d) {
     error_ = "out of memory";
     return false;
@@ -604,11 +606,14 @@ size_t Reader::take(std::vector<Sample>& out, int64_t timeout_ns, size_t max) {
     if (n <= 0) break;
     for (int i = 0; i < n; ++i) {
       if (infos[i].valid_data) {
-        const std::string_view b = raw_cdr_bytes(bufs[i]);
-        out.push_back(Sample{std::string(b), infos[i].source_timestamp});
+        std::shared_ptr<const void> hold(bufs[i], [](const void* d) {
+          ddsi_serdata_unref(static_cast<ddsi_serdata*>(const_cast<void*>(d)));
+        });
+        out.push_back(Sample{raw_cdr_bytes(bufs[i]), infos[i].source_timestamp, std::move(hold)});
         ++got;
+      } else {
+        ddsi_serdata_unref(bufs[i]);
       }
-      ddsi_serdata_unref(bufs[i]);
     }
   }
   return got;

@@ -53,6 +53,8 @@ class Writer {
   ~Writer();
   /// Sends one whole serialized sample; false when DDS refused it (the reason in error()).
   bool write(std::string_view sample);
+  /// The same, taking over the bytes (no copy).
+  bool write(std::string&& sample);
   const Gid& gid() const { return gid_; }
   dds_entity_t handle() const { return writer_; }
   /// Readers matched now.
@@ -69,10 +71,12 @@ class Writer {
   std::string error_;
 };
 
-/// A received sample: its bytes and DDS source timestamp (wall clock, ns).
+/// A received sample: its bytes (held in Cyclone's sample, not copied) and DDS source
+/// timestamp (wall clock, ns).
 struct Sample {
-  std::string bytes;
+  std::string_view bytes;
   int64_t source_timestamp_ns = 0;
+  std::shared_ptr<const void> hold;  ///< keeps `bytes` alive
 };
 
 class Reader {

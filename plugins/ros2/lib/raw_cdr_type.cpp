@@ -26,13 +26,31 @@ struct RawSerdata : ddsi_serdata {
     if (type) hash = type->serdata_basehash;
   }
   // Cyclone may read up to the next multiple of 4 past the size: the buffer is padded with
-  // zeros so that those bytes are defined.
-  void resize(size_t n) {
+  // zeros so that those bytes are defined. Only the padding is zeroed (a received sample's
+  // bytes are all written by the copy from the fragments: no pass over 1 MB of zeros).
+  static size_t padded(size_t n) { return (n + 3) & ~size_t{3}; }
+  char* allocate(size_t n) {
     size = n;
-    buffer.assign((n + 3) & ~size_t{3}, '\0');
+    mem.reset(new char[padded(n)]);
+    std::memset(mem.get() + n, 0, padded(n) - n);
+    data = mem.get();
+    return mem.get();
+  }
+  // A sample made by a codec: kept as it is when its string has room for the padding.
+  void take(std::string&& bytes) {
+    size = bytes.size();
+    if (bytes.capacity() >= padded(size)) {
+      str = std::move(bytes);
+      str.resize(padded(size));
+      data = str.data();
+    } else {
+      std::memcpy(allocate(size), bytes.data(), size);
+    }
   }
   size_t size = 0;
-  std::string buffer;
+  const char* data = nullptr;
+  std::string str;
+  std::unique_ptr<char[]> mem;
 };
 
 RawSerdata* raw(ddsi_serdata* d) { return static_cast<RawSerdata*>(d); }
@@ -50,8 +68,9 @@ ddsi_serdata* sd_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind,
                           const nn_rdata* fragchain, size_t size) {
   auto* d = new (std::nothrow) RawSerdata(type, kind);
   if (!d) return nullptr;
+  char* buf = nullptr;
   try {
-    d->resize(size);
+    buf = d->allocate(size);
   } catch (...) {
     delete d;
     return nullptr;
@@ -63,7 +82,7 @@ ddsi_serdata* sd_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind,
       const unsigned char* payload =
           NN_RMSG_PAYLOADOFF(fragchain->rmsg, NN_RDATA_PAYLOAD_OFF(fragchain));
       const uint32_t end = std::min<uint32_t>(fragchain->maxp1, static_cast<uint32_t>(size));
-      if (end > off) std::memcpy(&d->buffer[off], payload + off - fragchain->min, end - off);
+      if (end > off) std::memcpy(buf + off, payload + off - fragchain->min, end - off);
       off = fragchain->maxp1;
     }
     fragchain = fragchain->nextfrag;
@@ -75,8 +94,9 @@ ddsi_serdata* sd_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind,
                               ddsrt_msg_iovlen_t niov, const ddsrt_iovec_t* iov, size_t size) {
   auto* d = new (std::nothrow) RawSerdata(type, kind);
   if (!d) return nullptr;
+  char* buf = nullptr;
   try {
-    d->resize(size);
+    buf = d->allocate(size);
   } catch (...) {
     delete d;
     return nullptr;
@@ -84,7 +104,7 @@ ddsi_serdata* sd_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind,
   size_t off = 0;
   for (ddsrt_msg_iovlen_t i = 0; i < niov && off < size; ++i) {
     const size_t n = std::min<size_t>(iov[i].iov_len, size - off);
-    std::memcpy(&d->buffer[off], iov[i].iov_base, n);
+    std::memcpy(buf + off, iov[i].iov_base, n);
     off += n;
   }
   return d;
@@ -101,12 +121,11 @@ ddsi_serdata* sd_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, c
   if (kind == SDK_DATA && sample) {
     const auto* bytes = static_cast<const std::string_view*>(sample);
     try {
-      d->resize(bytes->size());
+      std::memcpy(d->allocate(bytes->size()), bytes->data(), bytes->size());
     } catch (...) {
       delete d;
       return nullptr;
     }
-    std::memcpy(d->buffer.data(), bytes->data(), bytes->size());
   }
   return d;
 }
@@ -119,14 +138,15 @@ ddsi_serdata* sd_to_untyped(const ddsi_serdata* d) {
 
 void sd_to_ser(const ddsi_serdata* d, size_t off, size_t sz, void* buf) {
   const RawSerdata* r = raw(d);
-  const size_t have = off < r->buffer.size() ? std::min(sz, r->buffer.size() - off) : 0;
-  if (have) std::memcpy(buf, r->buffer.data() + off, have);
+  const size_t cap = r->data ? RawSerdata::padded(r->size) : 0;
+  const size_t have = off < cap ? std::min(sz, cap - off) : 0;
+  if (have) std::memcpy(buf, r->data + off, have);
   if (have < sz) std::memset(static_cast<char*>(buf) + have, 0, sz - have);
 }
 
 ddsi_serdata* sd_to_ser_ref(const ddsi_serdata* d, size_t off, size_t sz, ddsrt_iovec_t* ref) {
   const RawSerdata* r = raw(d);
-  ref->iov_base = const_cast<char*>(r->buffer.data()) + off;
+  ref->iov_base = const_cast<char*>(r->data) + off;
   ref->iov_len = static_cast<ddsrt_iov_len_t>(sz);
   return ddsi_serdata_ref(d);
 }
@@ -138,7 +158,7 @@ bool sd_to_sample(const ddsi_serdata* d, void* sample, void**, void*) {
   if (d->kind != SDK_DATA) return true;
   const RawSerdata* r = raw(d);
   try {
-    static_cast<std::string*>(sample)->assign(r->buffer.data(), r->size);
+    static_cast<std::string*>(sample)->assign(r->data ? r->data : "", r->size);
   } catch (...) {
     return false;
   }
@@ -215,10 +235,22 @@ ddsi_serdata* make_raw_cdr_serdata(const ddsi_sertype* type, std::string_view by
   return sd_from_sample(type, SDK_DATA, &bytes);
 }
 
+ddsi_serdata* make_raw_cdr_serdata(const ddsi_sertype* type, std::string&& bytes) {
+  auto* d = new (std::nothrow) RawSerdata(type, SDK_DATA);
+  if (!d) return nullptr;
+  try {
+    d->take(std::move(bytes));
+  } catch (...) {
+    delete d;
+    return nullptr;
+  }
+  return d;
+}
+
 std::string_view raw_cdr_bytes(const ddsi_serdata* d) {
   if (!d || d->kind != SDK_DATA || d->ops != &raw_serdata_ops) return {};
   const RawSerdata* r = raw(d);
-  return std::string_view(r->buffer.data(), r->size);
+  return r->data ? std::string_view(r->data, r->size) : std::string_view();
 }
 
 }  // namespace tether::ros2

@@ -20,6 +20,8 @@ ddsi_sertype* make_raw_cdr_sertype(const std::string& dds_type_name);
 /// A sample of `type` holding `bytes` (the whole sample: 4-byte header, then the CDR body).
 /// dds_writecdr consumes it.
 ddsi_serdata* make_raw_cdr_serdata(const ddsi_sertype* type, std::string_view bytes);
+/// The same, taking over `bytes` (no copy of a large sample).
+ddsi_serdata* make_raw_cdr_serdata(const ddsi_sertype* type, std::string&& bytes);
 
 /// The bytes of a sample taken with dds_takecdr from a topic of a raw CDR sertype (empty for
 /// a key-only sample: dispose or unregister).

@@ -96,7 +96,7 @@ class Ros2Publisher : public Node {
       drop(ctx, std::string("could not encode a ") + p.type() + ": " + e.what());
       return;
     }
-    if (!writer_->write(sample)) drop(ctx, "DDS refused the sample: " + writer_->error());
+    if (!writer_->write(std::move(sample))) drop(ctx, "DDS refused the sample: " + writer_->error());
     else ctx.count("sent");
   }
 
