@@ -38,7 +38,7 @@ add_dependencies(record_mcap_core_test tether_record)
 # (npm installs into <build>/record-npm-ros2).
 tether_add_test(record_ros2_bag_test SOURCES ros2_bag_test.cpp record_test_nodes.cpp
   LIBRARIES tether_mcap yaml-cpp)
-add_dependencies(record_ros2_bag_test tether_record)
+add_dependencies(record_ros2_bag_test tether_record tether_cli)
 
 # The shipped graphs (graphs/record_track_video.yaml, graphs/replay_kalman.yaml) on vtest.avi.
 tether_add_test(record_graphs_test SOURCES record_graphs_test.cpp LIBRARIES tether_mcap)

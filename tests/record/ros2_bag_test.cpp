@@ -298,3 +298,68 @@ TEST(Ros2Bag, ATypeWithoutARos2FormIsAGraphErrorBeforeTheRun) {
       << err;
   EXPECT_EQ(tether::record::McapReader(file).messages().size(), 1u);
 }
+
+namespace {
+tether_test::Shell tether_log_info(const std::string& args) {
+  return sh(std::string(TETHER_BINARY_DIR) + "/bin/tether log info " + args);
+}
+}  // namespace
+
+TEST(Ros2Bag, LogInfoDescribesABagFolderAndItsFiles) {
+  const std::string dir = (fs::path(rtest::temp_path("infobags")) / "walk").string();
+  rtest::script() = rtest::make_script(4);
+  rtest::fail_after() = -1;
+  std::string err;
+  ASSERT_TRUE(rtest::run_graph_yaml(record_yaml(dir), true, &err)) << err;
+  const size_t n = rtest::script().size();
+
+  const Shell j = tether_log_info("--check --json '" + dir + "'");
+  ASSERT_EQ(j.status, 0) << j.out;
+  const json out = json::parse(j.out.substr(j.out.rfind('{', j.out.find("\"bag\"")) ));
+  EXPECT_EQ(out["bag"], dir);
+  EXPECT_TRUE(out["metadata_yaml"].get<bool>());
+  EXPECT_EQ(out["messages"], n);
+  EXPECT_EQ(out["ros_distro"], "jazzy");
+  std::map<std::string, std::string> types;
+  for (const json& t : out["topics"]) types[t["topic"]] = t["type"];
+  EXPECT_EQ(types["/camera/image_raw"], "sensor_msgs/msg/Image");
+  EXPECT_EQ(types["/cmd_vel"], "geometry_msgs/msg/Twist");
+  ASSERT_EQ(out["files"].size(), 1u);
+  const json& f = out["files"][0];
+  EXPECT_EQ(f["profile"], "ros2");
+  EXPECT_TRUE(f["complete"].get<bool>());
+  EXPECT_GT(f["chunks"]["zstd"].get<int>(), 0);
+  EXPECT_EQ(f["ros_distro"], "jazzy");
+  size_t decoded = 0;
+  for (const json& c : f["channels"]) {
+    EXPECT_EQ(c["decode_errors"], 0) << c.dump();
+    EXPECT_EQ(c["decoded"], c["messages"]) << c.dump();
+    decoded += c["decoded"].get<size_t>();
+  }
+  EXPECT_EQ(decoded, n);
+
+  const Shell table = tether_log_info("'" + dir + "'");
+  EXPECT_EQ(table.status, 0) << table.out;
+  EXPECT_NE(table.out.find("vision_msgs/msg/Detection2D"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("ros_distro jazzy"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("Image|DepthImage"), std::string::npos) << table.out;
+
+  // metadata.yaml that disagrees with the files is an error naming both counts.
+  const std::string meta = (fs::path(dir) / "metadata.yaml").string();
+  std::string text = rtest::slurp(meta);
+  const std::string key = "message_count: " + std::to_string(n) + "\n";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "message_count: 999\n");
+  rtest::spit(meta, text);
+  const Shell bad = tether_log_info("'" + dir + "'");
+  EXPECT_EQ(bad.status >> 8, 2) << bad.out;
+  EXPECT_NE(bad.out.find("metadata.yaml says 999 messages, its files hold " + std::to_string(n)),
+            std::string::npos)
+      << bad.out;
+  // Not a bag at all.
+  const std::string empty = rtest::temp_path("not_a_bag");
+  fs::create_directories(empty);
+  const Shell none = tether_log_info("'" + empty + "'");
+  EXPECT_EQ(none.status >> 8, 2);
+  EXPECT_NE(none.out.find("not a rosbag2 bag"), std::string::npos) << none.out;
+}
