@@ -85,6 +85,14 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
     spdlog::info("running {}{} ({} nodes, {} edges, {} scheduler)", args->file,
                  g->machine.empty() ? "" : " on machine " + g->machine, g->nodes.size(),
                  g->edges.size(), opts->deterministic ? "deterministic" : "real-time");
+    if (!g->machine.empty()) {
+      std::string others;
+      for (const auto& m : g->machines)
+        if (m != g->machine) others += (others.empty() ? "" : ", ") + m;
+      spdlog::info("machine {}: its sources start once the other machines ({}) read its topics "
+                   "(start `tether run {} --machine NAME` there; up to 60 s)",
+                   g->machine, others, args->file);
+    }
     RunResult r = rt.run(*opts);
     install_signal_handlers(nullptr);
     beside.clear();
