@@ -12,11 +12,13 @@
 #include <iterator>
 #include <opencv2/core.hpp>
 
+#include <tether/framework_messages.hpp>
 #include <tether/json_messages.hpp>
 
 #include "mcap_format.hpp"
 #include "mcap_writer.hpp"
 #include "packet_codec.hpp"
+#include "rosbag2.hpp"
 
 namespace fs = std::filesystem;
 using namespace tether;
@@ -39,9 +41,11 @@ Packet packet(T value, int64_t stamp) {
   return Packet::of(std::make_shared<const T>(std::move(value)), stamp);
 }
 
-// A log of every recordable type, one or two messages each, through McapWriter.
-void write_all_types(const fs::path& path, ImageFormat image_format) {
-  McapWriter w(path.string());
+// A log of every recordable type, one or two messages each, through McapWriter (`o`: chunked,
+// compressed, small chunks; or unchunked).
+void write_all_types(const fs::path& path, ImageFormat image_format,
+                     const McapWriterOptions& options) {
+  McapWriter w(path.string(), options);
   ImageEncodeOptions image_settings;
   image_settings.format = image_format;
   const CodecOptions images = codec_options(image_settings);
@@ -176,11 +180,43 @@ int main(int argc, char** argv) {
   }
   const fs::path dir = argv[1];
   fs::create_directories(dir);
-  write_all_types(dir / "all_types_jpeg.mcap", ImageFormat::Jpeg);
-  write_all_types(dir / "all_types_raw.mcap", ImageFormat::Raw);
-  // Cut after the data section's first half: what a crash leaves.
+  McapWriterOptions unchunked;
+  unchunked.flush_each_message = true;
+  write_all_types(dir / "all_types_jpeg.mcap", ImageFormat::Jpeg, unchunked);
+  // The recorder's layout: zstd (and lz4) chunks small enough that there are several, each
+  // with its message indexes, and the summary's chunk indexes.
+  McapWriterOptions chunked;
+  chunked.chunk_size = 512;
+  write_all_types(dir / "all_types_raw.mcap", ImageFormat::Raw, chunked);
+  chunked.compression = "lz4";
+  write_all_types(dir / "all_types_lz4_chunks.mcap", ImageFormat::Jpeg, chunked);
+  // Cut after the data section's first half: what a crash leaves (inside a chunk).
   const std::string whole = slurp(dir / "all_types_raw.mcap");
   spit(dir / "cut.mcap", whole.substr(0, whole.size() / 2));
+  // A rosbag2 file (profile ros2, ros2msg schemas, cdr, the rosbag2 Metadata record).
+  {
+    register_framework_messages();
+    McapWriterOptions o;
+    o.chunk_size = 256;
+    rosbag2::BagWriter bag((dir / "ros2_bag.mcap").string(), o);
+    const MessageType* v = MessageRegistry::global().find("VelocityCommand");
+    const MessageType* t = MessageRegistry::global().find("Target");
+    for (const MessageType* m : {v, t}) {
+      if (!m || !m->default_ros2_out()) continue;
+      const Ros2Codec& f = *m->default_ros2_out();
+      const uint16_t c = bag.add_topic(m == v ? "/cmd_vel" : "/person", f.ros_type, f.definition);
+      for (int i = 0; i < 3; ++i) {
+        const int64_t stamp = 3'000'000'000 + i * 50'000'000;
+        Target tg;
+        tg.present = true;
+        tg.box = {10.0 + i, 20, 30, 60};
+        const Packet p = m == v ? packet(VelocityCommand{0.1 * i, -0.2}, stamp) : packet(tg, stamp);
+        bag.write(c, static_cast<uint32_t>(i), static_cast<uint64_t>(stamp),
+                  f.encode(p, Ros2Header{stamp, "base_link"}, {}));
+      }
+    }
+    bag.close();
+  }
   spit(dir / "unchunked_no_crc.mcap", log_of(target_records()));
   for (const std::string c : {"", "zstd", "lz4"})
     spit(dir / ("chunk_" + (c.empty() ? std::string("none") : c) + ".mcap"),
