@@ -8,8 +8,12 @@ set(loopback_dds "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/tests/ros2/dds/cyc
 # How graphs split: machines, links, the parts, check and dot (no DDS traffic: quick).
 tether_add_test(distributed_graph_test SOURCES distributed_graph_test.cpp
   LIBRARIES tether_graph_png)
-add_dependencies(distributed_graph_test tether_ros2_nodes tether_sim_world tether_sim_score
+add_dependencies(distributed_graph_test tether_cli tether_ros2_nodes tether_sim_world tether_sim_score
   tether_control tether_sinks colour_person_detector tether_kalman_cv video_source)
+
+tether_add_test(distributed_cli_test SOURCES distributed_cli_test.cpp LABELS slow)
+add_dependencies(distributed_cli_test tether_cli tether_ros2_nodes tether_sim_world
+  tether_sim_score tether_control tether_sinks colour_person_detector tether_kalman_cv)
 
 set(scratch ${CMAKE_BINARY_DIR}/test-scratch/distributed)
 # graphs/distributed/corridor_colour.yaml as two processes: the first 12 s (slow: ~20 s), and
