@@ -13,7 +13,7 @@ nodes:
     params:
       path: output/colour_track.mcap
       image_format: jpeg
-      topics: "/camera,/measurement,/target,/estimate,/window"
+      topics: [/camera, /measurement, /target, /estimate, /window]
 edges:
   - src.image -> rec.in0
   - det.target -> rec.in1

@@ -19,7 +19,7 @@ nodes:
     params: {path: output/replay_targets.csv}
   rec:
     plugin: mcap_recorder
-    params: {path: output/replay_kalman.mcap, topics: "/measurement,/target,/estimate"}
+    params: {path: output/replay_kalman.mcap, topics: [/measurement, /target, /estimate]}
 edges:
   - play.target -> kf.measurement
   - kf.target -> csv.target

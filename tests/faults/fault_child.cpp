@@ -6,7 +6,9 @@
 //   fault_child hang DIR    the same, but the source stops returning from process() after
 //                           20 messages and ignores stop requests (a driver stuck in a read)
 // Environment: FSIZE=BYTES limits every file the child writes (RLIMIT_FSIZE, so a write past it
-// fails with EFBIG as on a full disk); BUFFERED=1 sets the CSV sinks' `buffered` param.
+// fails with EFBIG as on a full disk); BUFFERED=1 sets the CSV sinks' `buffered` param and
+// leaves the recorder chunked (its default), else the recorder has `flush: true` (every message
+// handed to the OS as it comes, as the CSV sinks' rows).
 // Exit status: the run's (0, 1 failed, 130/143 interrupted); the run's error goes to stderr,
 // and the log (spdlog: stdout) there too.
 #include <signal.h>
@@ -101,6 +103,7 @@ int main(int argc, char** argv) {
   g.add_node("src", "f_paced_targets");
   g.add_node("rec", "mcap_recorder").params["path"] = tether::ConfigValue(dir + "/run.mcap");
   g.nodes.back().params["topics"] = tether::ConfigValue("/target");
+  g.nodes.back().params["flush"] = tether::ConfigValue(!buffered);
   g.add_node("csv", "target_csv_writer").params["path"] = tether::ConfigValue(dir + "/targets.csv");
   g.nodes.back().params["buffered"] = tether::ConfigValue(buffered);
   g.add_node("cmd", "f_target_to_velocity");

@@ -2,6 +2,8 @@
 // measurements through the Kalman filter; the replayed filter gives the recorded outputs.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <tether/graph.hpp>
 #include <tether/registry.hpp>
 #include <tether/runtime.hpp>
@@ -92,4 +94,36 @@ TEST(RecordGraphs, ARecordedRunReplaysThroughTheFilterToTheSameTargets) {
   const auto meas_again = read_channel(replayed, "/measurement");
   ASSERT_EQ(meas_again.size(), measurements.size());
   for (size_t i = 0; i < measurements.size(); ++i) EXPECT_EQ(meas_again[i].json, measurements[i].json);
+}
+
+// graphs/record_ros2_bag.yaml writes a bag folder of the same run; graphs/replay_kalman.yaml
+// replays its /measurement (vision_msgs/msg/Detection2D) through the filter.
+TEST(RecordGraphs, TheRos2BagGraphWritesABagThatReplays) {
+  const std::string bag = rtest::temp_path("colour_bag");
+  std::string err;
+  ASSERT_TRUE(run_file("record_ros2_bag.yaml",
+                       {"src.max_frames=20", "rec.path=" + bag,
+                        "overlay.path=" + rtest::temp_path("overlay_bag.avi"),
+                        "csv.path=" + rtest::temp_path("track_bag.csv")},
+                       &err))
+      << err;
+  ASSERT_TRUE(std::filesystem::exists(bag + "/metadata.yaml"));
+  McapReader r(bag + "/colour_bag_0.mcap");
+  ASSERT_TRUE(r.status().complete) << r.status().problem;
+  EXPECT_EQ(r.profile(), "ros2");
+  ASSERT_NE(r.find_topic("/camera/image_raw"), nullptr);
+  EXPECT_EQ(r.schema_of(*r.find_topic("/camera/image_raw"))->name, "sensor_msgs/msg/Image");
+  EXPECT_EQ(r.schema_of(*r.find_topic("/measurement"))->name, "vision_msgs/msg/Detection2D");
+  EXPECT_EQ(r.messages_of(*r.find_topic("/camera/image_raw")).size(), 20u);
+  const size_t measured = r.messages_of(*r.find_topic("/measurement")).size();
+  EXPECT_GT(measured, 0u);
+
+  const std::string replayed = rtest::temp_path("replayed_bag.mcap");
+  ASSERT_TRUE(run_file("replay_kalman.yaml",
+                       {"play.path=" + bag, "rec.path=" + replayed,
+                        "csv.path=" + rtest::temp_path("replay_bag.csv")},
+                       &err, "record_track_video.yaml"))
+      << err;
+  EXPECT_EQ(read_channel(replayed, "/measurement").size(), measured);
+  EXPECT_EQ(read_channel(replayed, "/target").size(), measured);
 }
