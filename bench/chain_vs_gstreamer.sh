@@ -66,6 +66,20 @@ print(f"tether   worker pool ({t['pool_workers']} workers) {t['pool_msgs_per_s']
 if "pool_idle_msgs_per_s" in t:
     print(f"tether   pool beside {t['idle_nodes']} idle nodes {t['pool_idle_msgs_per_s']:12.0f} msg/s "
           f"{rng('pool_idle_msgs_per_s')}, {t['pool_idle_over_pool']:.2f}x the pool alone")
+print("the chain's own rate (the source's first send to the sink's last arrival; the figures "
+      "above also count building, starting and ending the graph):")
+print(f"  threaded {t['threaded_stream_msgs_per_s']:12.0f} msg/s {rng('threaded_stream_msgs_per_s')}")
+print(f"  pool     {t['pool_stream_msgs_per_s']:12.0f} msg/s {rng('pool_stream_msgs_per_s')}, "
+      f"{t['pool_stream_over_threaded']:.2f}x threaded")
+if "pool_idle_stream_msgs_per_s" in t:
+    print(f"  pool beside {t['idle_nodes']} idle nodes {t['pool_idle_stream_msgs_per_s']:12.0f} msg/s "
+          f"{rng('pool_idle_stream_msgs_per_s')}, {t['pool_idle_stream_over_pool']:.2f}x the pool alone")
+if "pool_over_threaded_paired" in t:
+    print(f"per repeat: pool / threaded {t['pool_over_threaded_paired']:.2f} "
+          f"[{t['pool_over_threaded_paired_min']:.2f} .. {t['pool_over_threaded_paired_max']:.2f}]")
+if "pool_idle_over_pool_paired" in t:
+    print(f"per repeat: pool beside idle nodes / pool alone {t['pool_idle_over_pool_paired']:.2f} "
+          f"[{t['pool_idle_over_pool_paired_min']:.2f} .. {t['pool_idle_over_pool_paired_max']:.2f}]")
 print(f"hop between threads: p50 {t['threaded_hop_p50_us']:.2f} us, p99 {t['threaded_hop_p99_us']:.2f} us")
 print(f"hop in the pool:     p50 {t['pool_hop_p50_us']:.2f} us, p99 {t['pool_hop_p99_us']:.2f} us")
 out = dict(t)

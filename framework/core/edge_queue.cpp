@@ -113,15 +113,19 @@ bool EdgeQueue::peek(Packet& out) {
 }
 
 bool EdgeQueue::pop(Packet& out) {
+  bool was_full;
   {
     Guard lock(m_, bounded_);
     if (count_ == 0) return false;
+    was_full = count_ >= limit_;
     out = std::move(ring_[head_]);
     head_ = (head_ + 1) % cap_;
     --count_;
     depth_.store(count_, std::memory_order_relaxed);
   }
-  if (blocks_) {  // only a blocking producer waits, on a thread or in the pool
+  // Only a blocking producer waits (on a thread or in the pool), and only on a full queue:
+  // the pop that makes room wakes it, the others would wake nobody.
+  if (blocks_ && was_full) {
     space_.notify();
     if (producer) producer->wake();
   }

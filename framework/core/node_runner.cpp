@@ -208,18 +208,24 @@ bool NodeRunner::may_fire() const {
   if (done.load(std::memory_order_relaxed)) return false;
   if (trigger_ports_.empty()) return true;  // no trigger input connected: it ends at once
   // The end of a stream first: a closed queue's size is then final.
-  bool any = false, all = true, any_drained = false, all_drained = true;
+  if (trigger_ports_.size() == 1 || spec.sync_policy() == SyncPolicy::Any) {
+    bool any = false, all_drained = true;
+    for (int p : trigger_ports_) {
+      const EdgeQueue* q = inputs[p];
+      const bool closed = q->closed();
+      const bool has = q->size() > 0;
+      any |= has;
+      all_drained &= closed && !has;
+    }
+    return any || all_drained;
+  }
+  // Exact / approximate, as collect() looks: a complete set, or the first empty input has ended.
   for (int p : trigger_ports_) {
     const EdgeQueue* q = inputs[p];
     const bool closed = q->closed();
-    const bool has = q->size() > 0;
-    any |= has;
-    all &= has;
-    any_drained |= closed && !has;
-    all_drained &= closed && !has;
+    if (q->size() == 0) return closed;
   }
-  if (trigger_ports_.size() == 1 || spec.sync_policy() == SyncPolicy::Any) return any || all_drained;
-  return all || any_drained;  // exact / approximate: a complete set, or one stream has ended
+  return true;
 }
 
 NodeRunner::Inputs NodeRunner::collect() {

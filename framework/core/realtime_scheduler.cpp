@@ -173,27 +173,55 @@ class WorkerPool final : public Wake {
     s.state.store(Running, std::memory_order_seq_cst);
     NodeRunner* r = s.r;
     r->thread = tid;
-    bool batch_full = false;
-    for (int k = 0; !shared_.abort.load(std::memory_order_relaxed) && r->outputs_have_room() &&
-                    r->try_fire();
-         ++k) {
-      if (k == 63) {  // a bounded batch, so that a busy node does not keep a worker to itself
-        batch_full = true;
-        break;
+    for (;;) {
+      bool batch_full = false;
+      int fired = 0;
+      for (; !shared_.abort.load(std::memory_order_relaxed) && r->outputs_have_room() &&
+             r->try_fire();) {
+        if (++fired == 64) {  // a bounded batch, so that a busy node does not keep a worker to itself
+          batch_full = true;
+          break;
+        }
       }
-    }
-    if (r->done) {
-      s.state.store(Done, std::memory_order_seq_cst);
-      if (remaining_.fetch_sub(1, std::memory_order_seq_cst) == 1) queue_.wake_all();
+      if (r->done) {
+        s.state.store(Done, std::memory_order_seq_cst);
+        if (remaining_.fetch_sub(1, std::memory_order_seq_cst) == 1) queue_.wake_all();
+        return;
+      }
+      if (shared_.abort.load(std::memory_order_relaxed)) return;
+      // While no other node waits, stay with this one a little: its producer is probably about
+      // to send the next message, and going idle would queue it again for each one. Only after
+      // a batch that fired: may_fire() may say yes where try_fire() finds nothing (a join whose
+      // other input has ended), and that must not keep the worker here.
+      if (!batch_full && fired > 0 && linger(s)) continue;
+      uint8_t st = Running;
+      if (!batch_full && s.state.compare_exchange_strong(st, Idle, std::memory_order_seq_cst))
+        return;  // it found nothing more to do, and nothing changed since it looked
+      // A queue changed while it ran, or its batch is over. With nothing else waiting, go on
+      // here (the queue would hand it straight back); else back on the queue if it can still
+      // fire, behind what is nearer the sinks.
+      if (queue_.size() == 0 && can_fire(*r)) {
+        s.state.store(Running, std::memory_order_seq_cst);
+        continue;
+      }
+      s.state.store(Idle, std::memory_order_seq_cst);
+      schedule(s);
       return;
     }
-    uint8_t st = Running;
-    if (!batch_full && s.state.compare_exchange_strong(st, Idle, std::memory_order_seq_cst))
-      return;  // it found nothing more to do, and nothing changed since it looked
-    // A queue changed while it ran, or its batch is over: back on the queue if it can still
-    // fire, behind what is nearer the sinks.
-    s.state.store(Idle, std::memory_order_seq_cst);
-    schedule(s);
+  }
+
+  // Spins (yielding) up to the run's spin time while the ready queue is empty, for the node to
+  // be able to fire again; false as soon as another node waits, or the time is up.
+  bool linger(Slot& s) {
+    const int64_t start = now_ns();
+    for (int i = 0;; ++i) {
+      if (can_fire(*s.r)) return true;
+      if (queue_.size() > 0 || shared_.abort.load(std::memory_order_relaxed)) return false;
+      if ((i & 63) == 63) {
+        if (now_ns() - start > shared_.spin_ns) return false;
+        sched_yield();
+      }
+    }
   }
 
   RunShared& shared_;

@@ -1,5 +1,6 @@
 #include "bench_nodes.hpp"
 
+#include <chrono>
 #include <thread>
 
 namespace tether::bench {
@@ -24,7 +25,8 @@ void BenchSource::start(const Params& p) {
   payload_ = p.get<std::string>("payload");
   in_flight_ = p.get<int64_t>("in_flight");
   sent_ = 0;
-  chain_probe().received = 0;
+  first_ns = 0;
+  chain_probe().received = 0;  // (wake_at is BenchIdle's: it may have started first)
   frames_.clear();
   if (payload_ == "image")  // a ring of frames, as a camera driver's buffers
     for (int i = 0; i < 4; ++i)
@@ -38,6 +40,7 @@ void BenchSource::process(Context& ctx) {
            !ctx.stopping())
       std::this_thread::yield();
   ctx.set_stamp(now_ns());
+  if (sent_ == 0) first_ns = ctx.stamp_ns();
   if (payload_ == "image") {
     auto img = std::make_shared<Image>();
     img->pixels = frames_[sent_ % frames_.size()];  // shares the pixels
@@ -67,12 +70,20 @@ void BenchIdle::declare(Spec& s) {
   s.param("until_received", 1, "end once the sink has this many messages").min(1);
 }
 
-void BenchIdle::start(const Params& p) { until_ = p.get<int64_t>("until_received"); }
+void BenchIdle::start(const Params& p) {
+  until_ = p.get<int64_t>("until_received");
+  chain_probe().wake_at = until_;
+}
 
 void BenchIdle::process(Context& ctx) {
-  // Looks every millisecond: its own thread, asleep, costs the chain nothing.
-  if (chain_probe().received.load(std::memory_order_acquire) >= until_) ctx.finish();
-  else ctx.sleep_until(now_ns() + 1'000'000);
+  // Asleep on its own thread until the sink has everything (or the run stops), so that it
+  // takes no time from the chain.
+  ChainProbe& probe = chain_probe();
+  std::unique_lock<std::mutex> lock(probe.m);
+  probe.arrived.wait_for(lock, std::chrono::milliseconds(50), [&] {
+    return probe.received.load(std::memory_order_acquire) >= until_ || ctx.stopping();
+  });
+  if (probe.received.load(std::memory_order_acquire) >= until_) ctx.finish();
 }
 
 void BenchSink::declare(Spec& s) {
@@ -85,7 +96,12 @@ void BenchSink::process(Context& ctx) {
   hop_ns.push_back(t - ctx.packet(in_).stamp_ns);
   if (first_ns == 0) first_ns = t;
   last_ns = t;
-  chain_probe().received.fetch_add(1, std::memory_order_release);
+  ChainProbe& probe = chain_probe();
+  if (probe.received.fetch_add(1, std::memory_order_release) + 1 ==
+      probe.wake_at.load(std::memory_order_relaxed)) {
+    std::lock_guard<std::mutex> lock(probe.m);
+    probe.arrived.notify_all();
+  }
 }
 
 }  // namespace tether::bench

@@ -6,13 +6,19 @@
 #include <tether/types.hpp>
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <vector>
 
 namespace tether::bench {
 
 /// Counts what reached the end of the chain; the source reads it to keep one message in flight.
+/// The sink wakes `arrived` when the count reaches `wake_at` (BenchIdle's end).
 struct ChainProbe {
   std::atomic<uint64_t> received{0};
+  std::atomic<uint64_t> wake_at{0};
+  std::mutex m;
+  std::condition_variable arrived;
 };
 ChainProbe& chain_probe();
 
@@ -23,6 +29,7 @@ class BenchSource : public Node {
   void declare(Spec& s) override;
   void start(const Params& p) override;
   void process(Context& ctx) override;
+  int64_t first_ns = 0;  ///< when it sent its first message (steady clock)
 
  private:
   Output<Any> out_;

@@ -28,7 +28,8 @@ struct ChainArgs {
 };
 
 struct ChainRun {
-  double msgs_per_s = 0;
+  double msgs_per_s = 0;  ///< messages over the whole run: building the graph to its end
+  double stream_msgs_per_s = 0;  ///< messages over the source's first send to the sink's last
   std::vector<int64_t> hops;
 };
 
@@ -101,6 +102,9 @@ ChainRun run_chain(const ChainArgs& a, bool threaded, int64_t messages, int in_f
   ChainRun out;
   auto* sink = dynamic_cast<bench::BenchSink*>(g->node("sink"));
   out.msgs_per_s = messages / r.wall_s;
+  auto* source = dynamic_cast<bench::BenchSource*>(g->node("source"));
+  if (sink->last_ns > source->first_ns)
+    out.stream_msgs_per_s = messages / ((sink->last_ns - source->first_ns) / 1e9);
   for (int i = 0; i < a.nodes; ++i) {
     auto* relay = dynamic_cast<bench::BenchRelay*>(g->node("relay" + std::to_string(i)));
     out.hops.insert(out.hops.end(), relay->hop_ns.begin(), relay->hop_ns.end());
@@ -135,6 +139,7 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
     const bool threads = a->scheduler != "pool", pool = a->scheduler != "threads";
     const int64_t paced_messages = std::min(a->messages, a->latency_messages);
     std::vector<double> inline_rate, threaded_rate, pool_rate, idle_rate;
+    std::vector<double> threaded_stream, pool_stream, idle_stream;
     std::vector<int64_t> inline_hops, threaded_hops, pool_hops;
     // Each repeat runs every mode once, so that a busy spell of the machine hits all of them.
     for (int k = 0; k < a->repeats; ++k) {
@@ -142,20 +147,30 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
       ChainRun in = run_chain(*a, false, a->messages, 0);
       inline_rate.push_back(in.msgs_per_s);
       inline_hops.insert(inline_hops.end(), in.hops.begin(), in.hops.end());
+      // The throughput runs back to back (thread per node, pool, pool beside idle nodes), then
+      // the latency runs: one message in flight, so a hop measures the hand-over, not queueing.
       if (threads) {
         ChainRun flood = run_chain(*a, true, a->messages, 0);
         threaded_rate.push_back(flood.msgs_per_s);
-        // Latency: one message in flight, so a hop measures the hand-over, not queueing.
-        ChainRun paced = run_chain(*a, true, paced_messages, 1);
-        threaded_hops.insert(threaded_hops.end(), paced.hops.begin(), paced.hops.end());
+        threaded_stream.push_back(flood.stream_msgs_per_s);
       }
       if (pool) {
         ChainRun flood = run_chain(*a, true, a->messages, 0, 0);
         pool_rate.push_back(flood.msgs_per_s);
+        pool_stream.push_back(flood.stream_msgs_per_s);
+        if (a->idle_nodes > 0) {
+          ChainRun idle = run_chain(*a, true, a->messages, 0, 0, a->idle_nodes);
+          idle_rate.push_back(idle.msgs_per_s);
+          idle_stream.push_back(idle.stream_msgs_per_s);
+        }
+      }
+      if (threads) {
+        ChainRun paced = run_chain(*a, true, paced_messages, 1);
+        threaded_hops.insert(threaded_hops.end(), paced.hops.begin(), paced.hops.end());
+      }
+      if (pool) {
         ChainRun paced = run_chain(*a, true, paced_messages, 1, 0);
         pool_hops.insert(pool_hops.end(), paced.hops.begin(), paced.hops.end());
-        if (a->idle_nodes > 0)
-          idle_rate.push_back(run_chain(*a, true, a->messages, 0, 0, a->idle_nodes).msgs_per_s);
       }
     }
     auto range = [](nlohmann::ordered_json& j, const std::string& key,
@@ -184,14 +199,41 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
     j["repeats"] = a->repeats;
     j["scheduler"] = a->scheduler;
     range(j, "inline_msgs_per_s", inline_rate);
-    if (threads) range(j, "threaded_msgs_per_s", threaded_rate);
-    if (pool) range(j, "pool_msgs_per_s", pool_rate);
-    if (threads && pool) j["pool_over_threaded"] = median(pool_rate) / median(threaded_rate);
+    // *_stream_*: the chain's own rate, from the source's first send to the sink's last
+    // arrival; *_msgs_per_s also counts building, starting and ending the graph.
+    if (threads) {
+      range(j, "threaded_msgs_per_s", threaded_rate);
+      j["threaded_stream_msgs_per_s"] = median(threaded_stream);
+      range(j, "threaded_stream_msgs_per_s", threaded_stream);
+    }
+    if (pool) {
+      range(j, "pool_msgs_per_s", pool_rate);
+      j["pool_stream_msgs_per_s"] = median(pool_stream);
+      range(j, "pool_stream_msgs_per_s", pool_stream);
+    }
+    // Paired: each repeat's own ratio (its runs are back to back, so a busy spell of the
+    // machine tends to hit both), then their median and range.
+    auto paired = [&](const std::string& key, const std::vector<double>& a,
+                      const std::vector<double>& b) {
+      std::vector<double> r;
+      for (size_t k = 0; k < a.size() && k < b.size(); ++k) r.push_back(a[k] / b[k]);
+      j[key] = median(r);
+      range(j, key, r);
+    };
+    if (threads && pool) {
+      j["pool_over_threaded"] = median(pool_rate) / median(threaded_rate);
+      j["pool_stream_over_threaded"] = median(pool_stream) / median(threaded_stream);
+      paired("pool_over_threaded_paired", pool_stream, threaded_stream);
+    }
     if (pool && a->idle_nodes > 0) {
       j["idle_nodes"] = a->idle_nodes;
       j["pool_idle_msgs_per_s"] = median(idle_rate);
       range(j, "pool_idle_msgs_per_s", idle_rate);
       j["pool_idle_over_pool"] = median(idle_rate) / median(pool_rate);
+      j["pool_idle_stream_msgs_per_s"] = median(idle_stream);
+      range(j, "pool_idle_stream_msgs_per_s", idle_stream);
+      j["pool_idle_stream_over_pool"] = median(idle_stream) / median(pool_stream);
+      paired("pool_idle_over_pool_paired", idle_stream, pool_stream);
     }
     std::cout << j.dump() << std::endl;
   });
