@@ -32,8 +32,7 @@ struct TopicInfo {
 };
 
 // Topics and types from the DDS built-in topics, after `wait_s` of discovery.
-std::map<std::string, TopicInfo> discover(int domain, double wait_s) {
-  auto d = Domain::get(domain);
+std::map<std::string, TopicInfo> discover(const std::shared_ptr<Domain>& d, double wait_s) {
   std::map<std::string, TopicInfo> topics;
   const dds_entity_t pub = dds_create_reader(d->participant(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
   const dds_entity_t sub = dds_create_reader(d->participant(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
@@ -85,10 +84,19 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
       ->check(CLI::Range(0.0, 60.0));
   list->add_flag("--all", *all, "also DDS topics that are not ROS topics (their DDS names)");
   list->add_flag("--count", *counts, "print how many writers and readers each topic has");
+  auto nodes = std::make_shared<bool>(false);
+  list->add_flag("--nodes", *nodes, "list the ROS nodes instead (from ros_discovery_info), like "
+                                    "`ros2 node list`");
   list->callback([=] {
     std::map<std::string, TopicInfo> topics;
     try {
-      topics = discover(resolve_domain(*domain), *wait_s);
+      auto d = Domain::get(resolve_domain(*domain));
+      topics = discover(d, *wait_s);
+      if (*nodes) {
+        for (const auto& n : d->remote_ros_nodes())
+          std::cout << n << "\n";
+        return;
+      }
     } catch (const std::exception& e) {
       spdlog::error("tether ros2 list: {}", e.what());
       cli::fail(1);
@@ -129,9 +137,10 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
     }
     const std::string name = (*topic)[0] == '/' ? *topic : "/" + *topic;
     const int dom = resolve_domain(*edomain);
+    auto d = Domain::get(dom);
     std::string ros_type = *type;
     if (ros_type.empty()) {
-      for (const auto& [dds_name, t] : discover(dom, 2.0))
+      for (const auto& [dds_name, t] : discover(d, 2.0))
         if (dds_name == dds_topic_name(name) && !t.types.empty()) ros_type = ros_type_name(*t.types.begin());
       if (ros_type.empty()) {
         spdlog::error("tether ros2 echo: nothing publishes {} on domain {} (give --type to wait "
@@ -158,7 +167,6 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
       spdlog::error("tether ros2 echo: {}", e.what());
       cli::fail(2);
     }
-    auto d = Domain::get(dom);
     auto reader = d->create_reader(name, ros_type, q, Owner{"ros2 echo", default_ros_node_name()});
     std::signal(SIGINT, [](int) { echo_stop = true; });
     int printed = 0, dropped = 0;

@@ -7,6 +7,7 @@
 
 #include <cctype>
 #include <cstring>
+#include <set>
 #include <stdexcept>
 
 #include "raw_cdr_type.hpp"
@@ -471,8 +472,11 @@ void Domain::take_discovery_info() {
         try {
           const ParticipantEntities p = decode_participant_entities(raw_cdr_bytes(bufs[i]));
           std::lock_guard<std::mutex> lock(mutex_);
+          std::vector<std::string>& names = participant_nodes_[p.gid];
+          names.clear();
           for (const auto& node : p.nodes) {
             const std::string full = (node.ns == "/" ? "" : node.ns) + "/" + node.name;
+            names.push_back(full);
             for (const auto& g : node.readers) remote_ros_nodes_[g] = full;
             for (const auto& g : node.writers) remote_ros_nodes_[g] = full;
           }
@@ -483,6 +487,13 @@ void Domain::take_discovery_info() {
       ddsi_serdata_unref(bufs[i]);
     }
   }
+}
+
+std::vector<std::string> Domain::remote_ros_nodes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::set<std::string> all;
+  for (const auto& [gid, names] : participant_nodes_) all.insert(names.begin(), names.end());
+  return std::vector<std::string>(all.begin(), all.end());
 }
 
 std::string Domain::describe_remote(const Gid& gid, const Remote& r) const {

@@ -125,6 +125,10 @@ class Domain : public std::enable_shared_from_this<Domain> {
   /// Called with each new report (tests, tools); set before the endpoints it concerns exist.
   void on_report(std::function<void(const std::string&)> f);
 
+  /// The ROS nodes other participants list in ros_discovery_info ("/ns/name"), as
+  /// `ros2 node list` shows them.
+  std::vector<std::string> remote_ros_nodes() const;
+
   /// The ros_discovery_info sample this participant publishes now (whole CDR sample).
   std::string discovery_sample() const;
 
@@ -170,6 +174,7 @@ class Domain : public std::enable_shared_from_this<Domain> {
   std::map<Gid, Local> locals_;
   std::map<Gid, Remote> remotes_;
   std::map<Gid, std::string> remote_ros_nodes_;  ///< endpoint gid -> "/ns/name" (discovery info)
+  std::map<Gid, std::vector<std::string>> participant_nodes_;  ///< participant -> its ROS nodes
   std::map<std::string, std::pair<dds_entity_t, const ddsi_sertype*>> topics_;
   std::map<std::string, bool> reported_;
   std::vector<std::string> reports_;

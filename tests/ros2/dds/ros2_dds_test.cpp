@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -482,6 +483,39 @@ TEST(Ros2Cli, ListShowsTopicsAndTypesLikeRos2TopicList) {
   const std::string text = slurp(out);
   EXPECT_NE(text.find("/tether_test/listed [geometry_msgs/msg/Twist]\n"), std::string::npos) << text;
   EXPECT_EQ(text.find("ros_discovery_info"), std::string::npos) << text;  // not a ROS topic
+
+  // --nodes: the graph's ROS node, from its ros_discovery_info (as `ros2 node list`).
+  const std::string nodes_out = scratch_path("nodes.out");
+  const std::string nodes_cmd = std::string(TETHER_BINARY_DIR) + "/bin/tether ros2 list --nodes --wait 2 --domain " +
+                                std::to_string(dom) + " >" + nodes_out + " 2>/dev/null";
+  ASSERT_EQ(std::system(nodes_cmd.c_str()), 0);
+  EXPECT_NE(slurp(nodes_out).find("/tether_test_graph\n"), std::string::npos) << slurp(nodes_out);
+
+  // tether ros2 echo: the topic's messages as JSON lines, the type found by discovery.
+  const tether::Ros2Codec* twist = ros2_test::form("VelocityCommand", "geometry_msgs/msg/Twist");
+  ASSERT_TRUE(twist);
+  tether::VelocityCommand v;
+  v.linear = 0.75;
+  v.angular = -0.5;
+  const std::string sample = twist->encode(ros2_test::packet(v), {}, {});
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    while (!stop) {
+      w->write(std::string_view(sample));
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  });
+  const std::string echo_out = scratch_path("echo.out");
+  const std::string echo = std::string(TETHER_BINARY_DIR) + "/bin/tether ros2 echo /tether_test/listed --count 2 --domain " +
+                           std::to_string(dom) + " >" + echo_out + " 2>/dev/null";
+  const int rc = std::system(echo.c_str());
+  stop = true;
+  writer.join();
+  EXPECT_EQ(rc, 0);
+  const auto lines = lines_of(echo_out);
+  ASSERT_EQ(lines.size(), 2u) << slurp(echo_out);
+  EXPECT_NE(lines[0].find("0.75"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("-0.5"), std::string::npos) << lines[0];
 }
 
 }  // namespace
