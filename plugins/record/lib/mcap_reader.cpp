@@ -125,10 +125,15 @@ std::string decompress(const std::string& compression, const char* src, uint64_t
                 supported_compressions() + ")");
 }
 
+// Metadata records (rosbag2's holds its metadata.yaml) are read when at most this long; a
+// longer one is streamed through the CRC and left out, as Attachments are.
+constexpr uint64_t kMaxMetadataBytes = uint64_t{16} << 20;
+
 // Records read whole into memory; every other kind is streamed through the CRC.
-bool read_whole(uint8_t op) {
+bool read_whole(uint8_t op, uint64_t len) {
+  if (op == kMetadata) return len <= kMaxMetadataBytes;
   return op == kHeader || op == kSchema || op == kChannel || op == kChunk || op == kDataEnd ||
-         op == kFooter || op == kMetadata;
+         op == kFooter;
 }
 
 constexpr size_t kMessageHeader = 2 + 4 + 8 + 8;  // channel, sequence, log and publish time
@@ -441,7 +446,7 @@ void McapReader::scan_records() {
     FieldReader prefix(prefix_bytes, kRecordPrefix);
     const uint8_t op = prefix.u8("opcode");
     const uint64_t len = prefix.u64("length");
-    if (read_whole(op) && len > McapLimits::kMaxRecordBytes) {
+    if (read_whole(op, len) && len > McapLimits::kMaxRecordBytes) {
       // Before the file size: no such record is read into memory, however large the file.
       st.problem = std::string("corrupt ") + opcode_name(op) + " record" + at(pos) +
                    ": record of " + bytes_text(len) + ", over this reader's limit of " +
@@ -473,7 +478,7 @@ void McapReader::scan_records() {
     try {
       if (!seen_header && op != kHeader)
         throw Corrupt(std::string("first record is ") + opcode_name(op) + ", not Header");
-      if (read_whole(op)) {
+      if (read_whole(op, len)) {
         body.resize(len);
         file_.read(body.data(), static_cast<std::streamsize>(len));
         if (static_cast<uint64_t>(file_.gcount()) != len) {
@@ -544,10 +549,14 @@ void McapReader::scan_records() {
           break;
         }
         case kMetadata: {
-          McapMetadata m;
-          m.name = r.str("metadata.name");
-          m.entries = r.string_map("metadata.metadata");
-          if (!in_summary) metadata_.push_back(std::move(m));
+          // Not needed for any message: one whose inner lengths lie is left out, not an error.
+          try {
+            McapMetadata m;
+            m.name = r.str("metadata.name");
+            m.entries = r.string_map("metadata.metadata");
+            if (!in_summary) metadata_.push_back(std::move(m));
+          } catch (const std::out_of_range&) {
+          }
           break;
         }
         case kDataEnd: {

@@ -56,9 +56,9 @@ struct McapMessageRef {
 /// first, then against these limits; a record beyond them stops the scan as a corrupt record
 /// (kind and byte offset named) instead of allocating what a damaged length field asks for.
 struct McapLimits {
-  /// Largest record body read into memory (Header, Schema, Channel, Chunk, Metadata, DataEnd,
-  /// Footer)
-  /// and largest message payload `read_data` returns. Message, index, attachment and unknown
+  /// Largest record body read into memory (Header, Schema, Channel, Chunk, DataEnd, Footer;
+  /// Metadata up to 16 MiB, a longer one is skipped) and largest message payload `read_data`
+  /// returns. Message, index, attachment and unknown
   /// records are streamed through the CRC and never held whole.
   static constexpr uint64_t kMaxRecordBytes = uint64_t{1} << 30;  // 1 GiB
   /// Largest uncompressed size of one chunk.
