@@ -173,16 +173,24 @@ GraphPicture draw_graph(const Graph& g, double scale) {
   const double label_h = pen.height() + 4 * scale;
   // A graph split across machines: a band per machine, one above the other, its nodes in the
   // columns they would have anyway; edges between bands are the DDS topics.
-  const size_t nbands = std::max<size_t>(g.machines.size(), 1);
+  // (One machine's part, `--machine`: only the machines that have nodes in it.)
+  std::vector<std::string> machines;
+  for (const auto& m : g.machines)
+    for (const auto& n : g.nodes)
+      if (n.desc.machine == m) {
+        machines.push_back(m);
+        break;
+      }
+  const size_t nbands = std::max<size_t>(machines.size(), 1);
   std::vector<size_t> band(boxes.size(), 0);
   for (size_t i = 0; i < boxes.size(); ++i)
-    for (size_t m = 0; m < g.machines.size(); ++m)
-      if (g.nodes[i].desc.machine == g.machines[m]) band[i] = m;
+    for (size_t m = 0; m < machines.size(); ++m)
+      if (g.nodes[i].desc.machine == machines[m]) band[i] = m;
   for (auto& r : ranks)
     std::stable_sort(r.begin(), r.end(),
                      [&](const Box* a, const Box* b) { return band[a->index] < band[b->index]; });
-  const double title_h = g.machines.empty() ? 0 : pen.height() + 12 * scale,
-               band_gap = g.machines.empty() ? 0 : 40 * scale;
+  const double title_h = machines.empty() ? 0 : pen.height() + 12 * scale,
+               band_gap = machines.empty() ? 0 : 40 * scale;
   // Coordinates: columns left to right, each centred vertically in its band.
   std::vector<std::vector<double>> col_h(nbands, std::vector<double>(ranks.size(), 0));
   std::vector<double> tallest(nbands, 0), band_top(nbands, 0);
@@ -209,7 +217,7 @@ GraphPicture draw_graph(const Graph& g, double scale) {
   for (const auto& e : g.edges)
     if (!e.desc.delayed && boxes[e.to].rank > boxes[e.from].rank)
       gap[boxes[e.from].rank] = std::max(gap[boxes[e.from].rank], pen.width(label_of(e), false, 0.9) + 30 * scale);
-  double x = pad + (g.machines.empty() ? 0 : 10 * scale);
+  double x = pad + (machines.empty() ? 0 : 10 * scale);
   for (size_t k = 0; k < ranks.size(); ++k) {
     double col_w = 0;
     for (Box* b : ranks[k]) col_w = std::max(col_w, b->w);
@@ -224,7 +232,7 @@ GraphPicture draw_graph(const Graph& g, double scale) {
     x += col_w + gap[k];
   }
   const double width = std::max(x - (ranks.empty() ? 0 : gap.back()) + pad +
-                                    (g.machines.empty() ? 0 : 10 * scale),
+                                    (machines.empty() ? 0 : 10 * scale),
                                 2 * pad + 1);
   double height = top - band_gap + pad;
   // Feedback edges run back below the nodes: room for them and their labels.
@@ -243,12 +251,12 @@ GraphPicture draw_graph(const Graph& g, double scale) {
     double x, y;
   };
   std::vector<Label> labels;
-  for (size_t bi = 0; bi < g.machines.size(); ++bi) {  // the machines' bands, under everything
+  for (size_t bi = 0; bi < machines.size(); ++bi) {  // the machines' bands, under everything
     const cv::Rect r(pt(pad / 2, band_top[bi] - 6 * scale),
                      pt(width - pad / 2, band_top[bi] + title_h + tallest[bi] + 10 * scale));
     cv::rectangle(m, r, kBand, cv::FILLED);
     cv::rectangle(m, r, kBandBorder, line, cv::LINE_AA);
-    pen.text(m, g.machines[bi] + (g.machine == g.machines[bi] ? " (this process)" : ""),
+    pen.text(m, machines[bi] + (g.machine == machines[bi] ? " (this process)" : ""),
              pad / 2 + 8 * scale, band_top[bi] + pen.height() + 2 * scale, kBandBorder, true);
   }
   for (const auto& e : g.edges) {
