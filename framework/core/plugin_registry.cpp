@@ -164,6 +164,10 @@ bool PluginRegistry::load_file(const std::string& path) {
       return true;
     }
   }
+  // Conflicts from before this load (built-in types, register_framework_messages) are not
+  // this file's.
+  for (std::string& e : MessageRegistry::global().take_errors())
+    errors_.push_back({"(built-in)", std::move(e)});
   size_t errors_before = errors_.size(), plugins_before = plugins_.size();
   loading_file_ = canonical;
   MessageRegistry::global().set_loading_file(canonical);

@@ -456,6 +456,9 @@ TEST(Ros2BadSamples, ImagesThatDoNotHoldWhatTheySay) {
   EXPECT_ERROR(c->decode(raw_image(1, 1, "yuv422", 2, "ab"), nullptr),
                "unknown image encoding 'yuv422'");
   EXPECT_ERROR(c->decode(raw_image(1, 1, "32FC1", 4, "abcd"), nullptr), "DepthImage");
+  // REP 118 depth in mm is never grey levels: a depth topic reads only as a DepthImage.
+  EXPECT_ERROR(c->decode(raw_image(1, 1, "16UC1", 2, "ab"), nullptr), "is a depth image");
+  EXPECT_ERROR(d->decode(raw_image(1, 1, "mono16", 2, "ab"), nullptr), "not a depth image");
   EXPECT_ERROR(d->decode(raw_image(1, 1, "bgr8", 3, "abc"), nullptr), "not a depth image");
   EXPECT_ERROR(c->decode(raw_image(2, 2, "bgr8", 6, std::string(11, 'x')), nullptr),
                "data of 11 bytes is shorter than 2 rows of step 6");

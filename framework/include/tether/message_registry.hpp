@@ -100,7 +100,9 @@ struct MessageType {
   MessageLayout layout;
   std::string registered_by;  ///< the shared object (or "(built-in)") that registered it first
   std::optional<JsonCodec> json;
-  std::vector<Ros2Codec> ros2;  ///< the first that encodes is the default one to send as
+  /// The first that encodes is the default one to send as. A deque: a form added later (a
+  /// plugin loaded after another) leaves the Ros2Codec pointers handed out before valid.
+  std::deque<Ros2Codec> ros2;
 
   /// The form of `ros_type`, or null.
   const Ros2Codec* ros2_form(std::string_view ros_type) const;
@@ -133,7 +135,9 @@ class MessageRegistry {
   void add_json(const std::string& name, const MessageLayout& layout, JsonCodec codec);
   void add_ros2(const std::string& name, const MessageLayout& layout, Ros2Codec codec);
 
-  /// Null when `name` is not registered. Pointers stay valid for the process's life.
+  /// Null when `name` is not registered. Pointers to types and their forms stay valid for the
+  /// process's life. Registration happens while shared objects load, before a run; replacing a
+  /// form that a running graph uses is not thread-safe.
   const MessageType* find(std::string_view name) const;
   /// Registered type names, sorted.
   std::vector<std::string> names() const;

@@ -127,13 +127,14 @@ Image image_from_raw(const cdr::Reader& r, const RawImage& m) {
   } else if (e == "mono8" || e == "8UC1") {
     img.pixels = raw_pixels(r, m, CV_8UC1);
     img.encoding = "mono8";
-  } else if (e == "mono16" || e == "16UC1") {
+  } else if (e == "mono16") {
     // cv_bridge's mono16 -> mono8: the high byte (value / 256).
     raw_pixels(r, m, CV_16UC1).convertTo(img.pixels, CV_8U, 1.0 / 256);
     img.encoding = "mono8";
-  } else if (e == "32FC1") {
-    r.fail("encoding '32FC1' is a depth image: read it as a DepthImage (a ros2_subscriber of "
-           "sensor_msgs/msg/Image whose output is DepthImage)");
+  } else if (e == "32FC1" || e == "16UC1") {
+    // 16UC1 is REP 118's depth in mm: as grey levels it would be silently wrong.
+    r.fail("encoding '" + e + "' is a depth image: read it as a DepthImage (a ros2_subscriber "
+           "of sensor_msgs/msg/Image whose output is DepthImage)");
   } else {
     r.fail(fmt::format("unknown image encoding '{}': a tether Image is read from bgr8, rgb8, "
                        "bgra8, rgba8, mono8 or mono16 (depth: 32FC1 or 16UC1 as DepthImage)",
@@ -147,7 +148,7 @@ DepthImage depth_from_raw(const cdr::Reader& r, const RawImage& m) {
   DepthImage d;
   if (m.encoding == "32FC1") {
     d.depth = raw_pixels(r, m, CV_32FC1);
-  } else if (m.encoding == "16UC1" || m.encoding == "mono16") {
+  } else if (m.encoding == "16UC1") {
     // REP 118: millimetres, 0 = no reading; tether's 0 also means unknown.
     raw_pixels(r, m, CV_16UC1).convertTo(d.depth, CV_32F, 0.001);
   } else {
