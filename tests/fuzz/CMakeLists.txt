@@ -84,3 +84,8 @@ endif()
 foreach(family images motion detection tether_msgs)
   tether_add_fuzz_target(ros2_${family} SOURCES ros2_${family}_fuzz.cpp LIBRARIES tether::msgs)
 endforeach()
+
+# plugins/ros2: the ros_discovery_info decoder (helper "dds").
+if(TARGET tether_ros2)
+  tether_add_fuzz_target(ros2_discovery_info SOURCES ros2_discovery_info_fuzz.cpp LIBRARIES tether_ros2)
+endif()
