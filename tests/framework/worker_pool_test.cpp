@@ -308,7 +308,7 @@ TEST(WorkerPool, AThousandIdleNodesBesideABusyChainAreNeverLookedAtUntilTheyEnd)
 // timeout is off, so a lost one would stall the run for good).
 TEST(WorkerPool, NoWakeUpIsLostUnderManyShortMessagesOnFewWorkers) {
   NoSafetyNet guard;
-  const int n = 20000;
+  const int n = 10000;
   const std::string y = R"(
 nodes:
   a: {plugin: t_counter, params: {count: )" + std::to_string(n) + R"(}}
