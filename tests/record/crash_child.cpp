@@ -3,6 +3,8 @@
 //                                    (flush: true), one Target message per millisecond
 //   record_crash_child chunked PATH COMPRESSION   McapWriter alone, chunked (16 KiB chunks),
 //                                    printing "on_disk N" each time a chunk is handed to the OS
+//   record_crash_child idle PATH     a real-time graph whose source sends 20 Targets and then
+//                                    nothing (a stream that stops, a source that hangs)
 //   record_crash_child graph PATH [flush]   a real-time graph: paced Target source ->
 //                                    mcap_recorder (chunked, or flush: true), with SIGINT/SIGTERM
 //                                    handlers (exit 130 when interrupted)
@@ -49,7 +51,33 @@ class PacedTargets : public tether::Node {
 
 }  // namespace
 
+// 20 Targets at 1 kHz, then nothing until the run stops.
+class TwentyTargets : public tether::Node {
+ public:
+  void declare(tether::Spec& s) override {
+    s.doc("crash test: 20 Targets, then idle");
+    out_ = s.output<tether::Target>("target", "");
+  }
+  void process(tether::Context& ctx) override {
+    if (ctx.stopping()) return ctx.finish();
+    if (n_ >= 20) {
+      ctx.sleep_until(tether::now_ns() + 50'000'000);
+      return;
+    }
+    ctx.sleep_until(tether::now_ns() + 1'000'000);
+    ctx.set_stamp(tether::now_ns());
+    tether::Target t;
+    t.id = n_++;
+    ctx.send(out_, t);
+  }
+
+ private:
+  tether::Output<tether::Target> out_;
+  int n_ = 0;
+};
+
 TETHER_PLUGIN(PacedTargets, "rt_paced_targets")
+TETHER_PLUGIN(TwentyTargets, "rt_twenty_targets")
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -85,7 +113,7 @@ int main(int argc, char** argv) {
     }
   }
   tether::GraphDesc g;
-  g.add_node("src", "rt_paced_targets");
+  g.add_node("src", mode == "idle" ? "rt_twenty_targets" : "rt_paced_targets");
   g.add_node("rec", "mcap_recorder").params["path"] = tether::ConfigValue(path);
   g.nodes.back().params["topics"] = tether::ConfigValue("/target");
   if (extra == "flush") g.nodes.back().params["flush"] = tether::ConfigValue(true);

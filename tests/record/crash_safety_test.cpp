@@ -169,3 +169,22 @@ TEST(CrashSafety, GraphWithFlushKilledWithSigkillKeepsEveryMessageRecordedBefore
   EXPECT_GE(r.messages().size(), seen);
   expect_intact_targets(r);
 }
+
+// A stream that stops (or a source that hangs) leaves its last messages in the open chunk; in a
+// real-time run the recorder finishes a chunk that has waited chunk_seconds (1 s), so they reach
+// the file without another message coming, and a kill then loses none of them.
+TEST(CrashSafety, AStreamThatStopsHasItsLastChunkWrittenWithinChunkSeconds) {
+  const std::string path = rtest::temp_path("idle_graph.mcap");
+  const pid_t pid = spawn("idle", path);
+  ASSERT_GT(pid, 0);
+  const size_t seen = wait_for_messages(path, 20, pid);
+  ::kill(pid, SIGKILL);
+  wait_exit(pid);
+  ASSERT_EQ(seen, 20u);
+  McapReader r(path);
+  EXPECT_FALSE(r.status().complete);
+  EXPECT_FALSE(r.status().damaged) << r.status().problem;
+  EXPECT_EQ(r.messages().size(), 20u);
+  EXPECT_FALSE(r.chunk_compressions().empty());
+  expect_intact_targets(r);
+}

@@ -11,12 +11,19 @@
 // form, and any other is a graph error naming the input and the type.
 //
 // The log is chunked (chunk_size, compression) and indexed; every finished chunk is handed to
-// the OS at once, so a kill loses at most the open chunk (at most chunk_seconds of log time).
+// the OS at once, so a kill loses at most the open chunk: at most chunk_seconds of log time, and
+// in real-time runs at most chunk_seconds of wall time too (a flusher thread finishes a chunk
+// that has waited that long, so a stream that stops, or a source that hangs, loses nothing).
 // flush: true writes unchunked records, each flushed, so a kill loses nothing. stop() (normal
 // end, SIGINT, or a failure elsewhere) adds the summary and footer (and metadata.yaml).
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -108,6 +115,7 @@ class McapRecorder : public Node {
 
   void start(const Params&) override {
     register_framework_messages();
+    stopping_ = false;
     ros2_ = profile_ == "ros2";
     // The encoders' settings, by name (the image codec reads these three; others ignore them).
     options_ = {{"image_format", image_format_},
@@ -133,6 +141,10 @@ class McapRecorder : public Node {
   }
 
   void process(Context& ctx) override {
+    if (!flusher_.joinable() && !flush_ && chunk_seconds_ > 0 && !ctx.deterministic())
+      flusher_ = std::thread([this] { flush_idle_chunks(); });
+    std::lock_guard<std::mutex> lock(write_mutex_);
+    if (!flusher_error_.empty()) throw std::runtime_error(flusher_error_);
     for (int i = 0; i < static_cast<int>(in_.size()); ++i) {
       const Packet& pkt = ctx.packet(in_[i]);
       if (pkt.empty()) continue;
@@ -152,12 +164,29 @@ class McapRecorder : public Node {
       const auto t = static_cast<uint64_t>(pkt.stamp_ns);
       writer_->write_message(static_cast<uint16_t>(channel_[i]),
                              static_cast<uint32_t>(pkt.seq), t, t, data);
+      if (writer_->messages_on_disk() == writer_->message_count()) chunk_since_ns_ = -1;
+      else if (chunk_since_ns_ < 0) chunk_since_ns_ = now_ns();
     }
   }
 
   void stop() override {
+    {
+      std::lock_guard<std::mutex> lock(write_mutex_);
+      stopping_ = true;
+    }
+    idle_.notify_all();
+    if (flusher_.joinable()) flusher_.join();
     if (bag_) bag_->close();
     if (own_writer_) own_writer_->close();
+  }
+
+  ~McapRecorder() override {
+    {
+      std::lock_guard<std::mutex> lock(write_mutex_);
+      stopping_ = true;
+    }
+    idle_.notify_all();
+    if (flusher_.joinable()) flusher_.join();
   }
 
   uint64_t messages_written() const { return writer_ ? writer_->message_count() : 0; }
@@ -213,6 +242,24 @@ class McapRecorder : public Node {
     return nullptr;
   }
 
+  // Real-time runs: finishes the open chunk once it has waited chunk_seconds of wall time.
+  void flush_idle_chunks() {
+    const auto period = std::chrono::duration<double>(std::min(chunk_seconds_, 1.0) / 4);
+    std::unique_lock<std::mutex> lock(write_mutex_);
+    while (!stopping_) {
+      idle_.wait_for(lock, period);
+      if (stopping_ || chunk_since_ns_ < 0) continue;
+      if (now_ns() - chunk_since_ns_ < static_cast<int64_t>(chunk_seconds_ * 1e9)) continue;
+      try {
+        writer_->flush();
+        chunk_since_ns_ = -1;
+      } catch (const std::exception& e) {  // a full disk: the next message ends the run with it
+        flusher_error_ = e.what();
+        return;
+      }
+    }
+  }
+
   std::string topic(int i) const {
     if (i < static_cast<int>(topics_.size()) && !topics_[i].empty()) return topics_[i];
     return "/in" + std::to_string(i);
@@ -252,6 +299,13 @@ class McapRecorder : public Node {
   std::unique_ptr<McapWriter> own_writer_;
   std::unique_ptr<rosbag2::BagWriter> bag_;
   McapWriter* writer_ = nullptr;
+  // The flusher thread and what it shares with process() (under write_mutex_).
+  std::thread flusher_;
+  std::mutex write_mutex_;
+  std::condition_variable idle_;
+  bool stopping_ = false;
+  int64_t chunk_since_ns_ = -1;  ///< steady time the open chunk got its first message; -1: none
+  std::string flusher_error_;
 };
 
 }  // namespace tether::record
