@@ -75,7 +75,8 @@ class McapRecorder : public Node {
             "uncompressed bytes per chunk; a kill loses the open chunk")
         .range(1024, 1 << 30);
     s.param("chunk_seconds", &chunk_seconds_, 1.0,
-            "a chunk also ends once its messages span this much log time (0: no limit)")
+            "a chunk also ends once its messages span this much log time, or (real-time runs) "
+            "once it has waited this long for more (0: neither)")
         .range(0, 3600);
     s.param("flush", &flush_, false,
             "unchunked, each message flushed to the OS (a kill loses nothing; for small logs)");
