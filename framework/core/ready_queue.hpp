@@ -46,9 +46,10 @@ class ReadyQueue {
     }
     if (sleepers_.load(std::memory_order_seq_cst) > 0) {
       epoch_.fetch_add(1, std::memory_order_seq_cst);
-      syscall(SYS_futex, reinterpret_cast<uint32_t*>(&epoch_), FUTEX_WAKE_PRIVATE, 1, nullptr,
-              nullptr, 0);
+      const long n = syscall(SYS_futex, reinterpret_cast<uint32_t*>(&epoch_), FUTEX_WAKE_PRIVATE,
+                             1, nullptr, nullptr, 0);
       wakes_.fetch_add(1, std::memory_order_relaxed);
+      if (n > 0) woken_.fetch_add(static_cast<uint64_t>(n), std::memory_order_relaxed);
     }
   }
 
@@ -101,6 +102,10 @@ class ReadyQueue {
 
   /// Futex wake-ups that push() made (each of one worker).
   uint64_t wakes() const { return wakes_.load(std::memory_order_relaxed); }
+  /// Workers that push()'s wake-ups took out of their sleep, as the kernel counted them.
+  uint64_t woken() const { return woken_.load(std::memory_order_relaxed); }
+  /// Workers asleep (or about to sleep) in wait().
+  int sleepers() const { return sleepers_.load(std::memory_order_seq_cst); }
 
  private:
   bool idle(uint32_t seen) const {
@@ -114,6 +119,7 @@ class ReadyQueue {
   std::atomic<uint32_t> epoch_{0};
   std::atomic<int> sleepers_{0};
   std::atomic<uint64_t> wakes_{0};
+  std::atomic<uint64_t> woken_{0};
 };
 
 }  // namespace tether::detail

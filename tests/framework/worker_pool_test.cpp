@@ -300,7 +300,38 @@ TEST(WorkerPool, AThousandIdleNodesBesideABusyChainAreNeverLookedAtUntilTheyEnd)
   EXPECT_LE(c.pops.load(), bound);
   EXPECT_GE(c.pops.load(), static_cast<uint64_t>(idle));  // each idle node ended once
   EXPECT_EQ(c.pushes.load(), c.pops.load());  // everything queued was fired, once
-  EXPECT_LE(c.wakes.load(), c.pushes.load());  // a push wakes one worker at most
+}
+
+// The kernel's own count of the workers a push took out of their sleep: with three asleep, one.
+// (A push that woke every worker, as the pool did before the ready queue, counts three.)
+TEST(ReadyQueue, APushWakesOneSleepingWorker) {
+  detail::ReadyQueue q;
+  std::atomic<bool> done{false};
+  std::atomic<int> returns{0};
+  std::vector<std::thread> workers;
+  for (int i = 0; i < 3; ++i)
+    workers.emplace_back([&] {
+      q.wait(q.epoch(), 0, 0);  // one sleep each: a worker woken does not sleep again
+      ++returns;
+      while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    });
+  for (int i = 0; i < 2000 && q.sleepers() < 3; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const int asleep = q.sleepers();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // all three inside futex_wait
+  if (asleep == 3) q.push({0, 1});
+  for (int i = 0; i < 2000 && returns.load() < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const uint64_t wakes = q.wakes(), woken = q.woken();
+  const int returned = returns.load();
+  done = true;
+  q.wake_all();
+  for (auto& t : workers) t.join();
+  ASSERT_EQ(asleep, 3) << "the three workers never all slept";
+  EXPECT_EQ(wakes, 1u);
+  EXPECT_EQ(woken, 1u);
+  EXPECT_EQ(returned, 1);
 }
 
 // Many short messages through joins, merges and depth-1 edges on few workers, for a few
