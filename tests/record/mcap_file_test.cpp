@@ -2,7 +2,9 @@
 // reader behaves on every prefix and on damaged bytes of a log.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstdio>
+#include <sys/resource.h>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -101,6 +103,38 @@ TEST(McapWriter, RefusesDuplicateTopicsAndUnknownChannels) {
   EXPECT_THROW(w.add_channel(0, "/a", "json"), McapError);
   EXPECT_THROW(w.add_channel(7, "/b", "json"), McapError);
   EXPECT_THROW(w.write_message(3, 0, 0, 0, "x"), McapError);
+}
+
+// A disk that fills while the tail is written: close() says so once, and the writer is then
+// closed (a second close(), as the destructor makes, must not append a second tail).
+TEST(McapWriter, ACloseThatFailsClosesTheFileAndIsNotRetried) {
+  // The file may grow to 4 KiB: the header and the channel fit, the 64 KiB chunk that
+  // close() writes does not (EFBIG; SIGXFSZ ignored so that the write fails instead).
+  const std::string path = temp_path("full.mcap");
+  McapWriterOptions o;
+  o.compression = "none";
+  McapWriter w(path, o);
+  const uint16_t c = w.add_channel(0, "/a", "json");
+  w.write_message(c, 0, 1, 1, std::string(64 * 1024, 'x'));
+  struct rlimit was {};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &was), 0);
+  auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = was;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  bool threw = false;
+  try {
+    w.close();
+  } catch (const McapError&) {
+    threw = true;
+  }
+  setrlimit(RLIMIT_FSIZE, &was);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_TRUE(threw);
+  const auto size = std::filesystem::file_size(path);
+  EXPECT_NO_THROW(w.close());  // closed: nothing more is written
+  EXPECT_EQ(std::filesystem::file_size(path), size);
+  EXPECT_THROW(w.write_message(c, 1, 2, 2, "y"), McapError);  // "is closed"
 }
 
 TEST(McapWriter, UnwritablePathIsAClearError) {

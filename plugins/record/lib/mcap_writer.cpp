@@ -335,6 +335,20 @@ std::string McapWriter::summary_records(uint64_t summary_start, std::string* off
 
 void McapWriter::close() {
   if (!file_) return;
+  try {
+    write_tail();
+  } catch (...) {
+    // A write that failed part-way through the tail: close the file as it is (its finished
+    // chunks still read back) rather than let a second close() append another tail.
+    std::fclose(file_.release());
+    throw;
+  }
+  std::FILE* f = file_.release();
+  if (std::fclose(f) != 0)
+    throw McapError("cannot close log '" + path_ + "': " + std::strerror(errno));
+}
+
+void McapWriter::write_tail() {
   finish_chunk();
   RecordBuilder end;
   end.u32(data_crc_);
@@ -358,9 +372,6 @@ void McapWriter::close() {
   footer.bytes(kMagic, kMagicSize);
   write_raw(summary + footer.body(), false);
   flush_file();
-  std::FILE* f = file_.release();
-  if (std::fclose(f) != 0)
-    throw McapError("cannot close log '" + path_ + "': " + std::strerror(errno));
 }
 
 }  // namespace tether::record

@@ -92,6 +92,7 @@ class McapWriter {
   void write_data_record(const std::string& record);  // into the open chunk, or the file
   void finish_chunk();
   void flush_file();
+  void write_tail();  // the last chunk, DataEnd, summary and footer
   std::string summary_records(uint64_t summary_start, std::string* offsets);
 
   struct FileCloser {
