@@ -46,7 +46,46 @@ TETHER_MESSAGE_CODECS(register_bagtest_blob) {
   registry.add_json<bagtest::Blob>(std::move(c));
 }
 
+// A type whose ROS 2 form sends nothing for some messages (its encode gives no bytes, as
+// Detection2D does for an absent Target under absent: skip): odd values are not sent.
+namespace bagtest {
+struct Sparse {
+  int value = 0;
+};
+}  // namespace bagtest
+TETHER_MESSAGE_TYPE(bagtest::Sparse, "BagTestSparse")
+TETHER_MESSAGE_CODECS(register_bagtest_sparse) {
+  tether::Ros2Codec c;
+  c.ros_type = "std_msgs/msg/Int32";
+  c.definition = "int32 data\n";
+  c.encode = [](const tether::Packet& p, const tether::Ros2Header&, const tether::CodecOptions&) {
+    const int v = p.as<bagtest::Sparse>()->value;
+    if (v % 2) return std::string();
+    std::string b("\0\1\0\0", 4);
+    b.append(reinterpret_cast<const char*>(&v), 4);
+    return b;
+  };
+  registry.add_ros2<bagtest::Sparse>(std::move(c));
+}
+
 namespace {
+
+class SparseSource : public tether::Node {
+ public:
+  void declare(tether::Spec& s) override {
+    s.doc("test: BagTestSparse 0..5");
+    out_ = s.output<bagtest::Sparse>("out", "");
+  }
+  void process(tether::Context& ctx) override {
+    ctx.set_stamp(1000 + sent_);
+    ctx.send(out_, bagtest::Sparse{sent_});
+    if (++sent_ == 6) ctx.finish();
+  }
+
+ private:
+  int sent_ = 0;
+  tether::Output<bagtest::Sparse> out_;
+};
 
 class BlobSource : public tether::Node {
  public:
@@ -122,6 +161,23 @@ std::string record_yaml(const std::string& path, const std::string& more = "") {
 }  // namespace
 
 TETHER_PLUGIN(BlobSource, "bagtest_blob_source")
+TETHER_PLUGIN(SparseSource, "bagtest_sparse_source")
+
+// A message whose ROS 2 form gives no bytes is not written (no empty record in the bag).
+TEST(Ros2Bag, AMessageWhoseFormSendsNothingIsNotWritten) {
+  const std::string file = rtest::temp_path("sparse.mcap");
+  std::string err;
+  ASSERT_TRUE(rtest::run_graph_yaml(
+      "nodes:\n  src: {plugin: bagtest_sparse_source}\n"
+      "  rec: {plugin: mcap_recorder, params: {profile: ros2, path: '" + file +
+          "', topics: [/sparse]}}\nedges:\n  - src.out -> rec.in0\n",
+      true, &err))
+      << err;
+  tether::record::McapReader r(file);
+  const auto& msgs = r.messages();
+  ASSERT_EQ(msgs.size(), 3u);  // 0, 2, 4
+  for (const auto& m : msgs) EXPECT_EQ(r.read_data(m).size(), 8u);
+}
 
 TEST(Ros2Bag, ProfileRos2WritesABagFolderThatNpmDecodesAndThePlayerReplays) {
   const std::string why = ensure_packages();
@@ -233,7 +289,9 @@ TEST(Ros2Bag, ABagWrittenByTheNpmLibrariesPlaysThroughAGraph) {
     ASSERT_EQ(got[rtest::kOdometry].size(), 10u);
     for (size_t i = 0; i < 10; ++i) {
       const json& wi = written["images"][i];
-      EXPECT_EQ(got[rtest::kImage][i]->stamp_ns, std::stoll(wi["t"].get<std::string>()));
+      // A message with a header carries header.stamp (sensor time), not the receive time the
+      // bag logged; a Twist, which has none, its log time.
+      EXPECT_EQ(got[rtest::kImage][i]->stamp_ns, std::stoll(wi["header_t"].get<std::string>()));
       const tether::Image& im = *got[rtest::kImage][i]->packet.as<tether::Image>();
       ASSERT_EQ(im.pixels.cols, 8);
       ASSERT_EQ(im.pixels.rows, 6);
@@ -250,6 +308,7 @@ TEST(Ros2Bag, ABagWrittenByTheNpmLibrariesPlaysThroughAGraph) {
       EXPECT_DOUBLE_EQ(o->x, wo["x"].get<double>());
       EXPECT_DOUBLE_EQ(o->y, wo["y"].get<double>());
       EXPECT_NEAR(o->theta, wo["yaw"].get<double>(), 1e-12);
+      EXPECT_EQ(got[rtest::kOdometry][i]->stamp_ns, std::stoll(wo["header_t"].get<std::string>()));
     }
   }
 }

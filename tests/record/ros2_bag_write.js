@@ -73,7 +73,8 @@ async function main() {
     await put("/camera/image_raw", t, {
       header: { stamp, frame_id: "camera" }, height: h, width: w, encoding: "bgr8", is_bigendian: 0, step: w * 3, data,
     });
-    written.images.push({ t: t.toString(), first_bytes: Array.from(data.slice(0, 6)) });
+    // header.stamp 5 ms before the log time (a camera's capture before the recorder's receive)
+    written.images.push({ t: t.toString(), header_t: (t - 5_000_000n).toString(), first_bytes: Array.from(data.slice(0, 6)) });
     const twist = { linear: { x: 0.1 * i, y: 0, z: 0 }, angular: { x: 0, y: 0, z: -0.05 * i } };
     await put("/cmd_vel", t + 1_000_000n, twist);
     written.twists.push({ t: (t + 1_000_000n).toString(), linear: twist.linear.x, angular: twist.angular.z });
@@ -84,7 +85,7 @@ async function main() {
       pose: { pose: { position: { x: i * 0.5, y: -i * 0.25, z: 0 }, orientation: { x: 0, y: 0, z: Math.sin(yaw / 2), w: Math.cos(yaw / 2) } }, covariance: cov },
       twist: { twist: { linear: { x: 0.5, y: 0, z: 0 }, angular: { x: 0, y: 0, z: 0.1 } }, covariance: cov },
     });
-    written.odoms.push({ t: (t + 2_000_000n).toString(), x: i * 0.5, y: -i * 0.25, yaw });
+    written.odoms.push({ t: (t + 2_000_000n).toString(), header_t: (t - 5_000_000n).toString(), x: i * 0.5, y: -i * 0.25, yaw });
   }
   const count = seq;
   const start = t0, end = t0 + 9n * dt + 2_000_000n;

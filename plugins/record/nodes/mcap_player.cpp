@@ -5,9 +5,11 @@
 // metadata.yaml, or an .mcap file; what `ros2 bag record` or tether's profile: ros2 writes)
 // decode their cdr messages with the registry's ROS 2 forms, after checking that the ros2msg
 // definition in the file has the fields tether reads. A split bag's files play as one.
-// Messages go out in log-time order with their recorded log times as stamps, paced at `rate`
+// Messages go out in log-time order, paced at `rate`
 // times the recorded speed (0: as fast as possible; deterministic runs never pace), so a
-// deterministic replay gives identical outputs every time.
+// deterministic replay gives identical outputs every time. Their stamps are the recorded log
+// times (tether's logs: the capture stamps), except a ROS 2 message with a header: its
+// header.stamp, the sensor's time (a ROS bag's log time is when the recorder received it).
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -325,11 +327,13 @@ class McapPlayer : public Node {
     const McapChannel& c = r.channels().at(item.ref.channel_id);
     const Binding& b = bindings_[item.file].at(item.ref.channel_id);
     Packet pkt;
+    int64_t stamp = static_cast<int64_t>(item.ref.log_time);
     try {
       const std::string data = r.read_data(item.ref);
       if (b.ros2) {
         Ros2Header h;
         pkt = b.ros2->decode(data, &h);
+        stamp = h.stamp_ns != 0 ? h.stamp_ns : stamp;
       } else {
         pkt = decode_packet(b.type, data, static_cast<int64_t>(item.ref.log_time));
       }
@@ -338,6 +342,7 @@ class McapPlayer : public Node {
                                "', message at byte " + std::to_string(item.ref.data_offset) +
                                ": " + e.what());
     }
+    ctx.set_stamp(stamp);
     switch (item.port) {
       case 0: ctx.send(image_, pkt.as<Image>()); break;
       case 1: ctx.send(depth_, pkt.as<DepthImage>()); break;
