@@ -73,8 +73,12 @@ struct JsonCodec {
 
 /// The header fields a ROS 2 message carries beside the tether payload.
 struct Ros2Header {
-  int64_t stamp_ns = 0;  ///< header.stamp: the tether capture stamp
+  int64_t stamp_ns = 0;  ///< header.stamp: the tether capture stamp (docs/ros2.md: its clock)
   std::string frame_id;
+  /// Set by a decoder that read a header.stamp; false for a form without a header
+  /// (geometry_msgs/msg/Twist), whose receiver stamps the packet itself (ros2_subscriber:
+  /// the DDS source timestamp, else the arrival time). Encoders ignore it.
+  bool has_stamp = false;
 };
 
 /// One ROS 2 form of a tether type. A tether type may have several (Twist and TwistStamped),

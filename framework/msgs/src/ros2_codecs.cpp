@@ -50,6 +50,7 @@ void write_header(cdr::Writer& w, int64_t stamp_ns, const std::string& frame_id)
 
 void read_header(cdr::Reader& r, Ros2Header& h) {
   h.stamp_ns = read_time(r, "header.stamp.sec", "header.stamp.nanosec");
+  h.has_stamp = true;
   h.frame_id = r.string("header.frame_id");
 }
 

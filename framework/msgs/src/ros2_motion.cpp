@@ -55,7 +55,8 @@ void register_motion(MessageRegistry& registry) {
         write_twist(w, m.linear, m.angular);
         return true;
       },
-      // No header: the packet's stamp is 0 and the receiver stamps it on arrival.
+      // No header: the packet's stamp is 0 and has_stamp false, so the receiver stamps it
+      // (ros2_subscriber: the DDS source timestamp, else the arrival time).
       [](cdr::Reader& r, Ros2Header&) { return read_twist(r, ""); }));
   registry.add_ros2<VelocityCommand>(make_codec<VelocityCommand>(
       "geometry_msgs/msg/TwistStamped",

@@ -177,7 +177,9 @@ TETHER_CLI_COMMAND([](CLI::App& app) {
       for (const auto& s : samples) {
         try {
           Ros2Header h;
-          const Packet p = form->decode(s.bytes, &h);
+          Packet p = form->decode(s.bytes, &h);
+          // As ros2_subscriber stamps it: a form without a header gets the source timestamp.
+          p = p.restamped(message_stamp(s, h.has_stamp, h.stamp_ns), p.seq);
           std::cout << mt->json->encode(p, {}) << "\n" << std::flush;
           if (*count && ++printed >= *count) break;
         } catch (const std::exception& e) {

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <chrono>
 #include <cstring>
 #include <set>
 #include <stdexcept>
@@ -572,6 +573,14 @@ void Domain::check_statuses() {
 }
 
 // --- Writer / Reader ---
+
+int64_t Sample::steady_stamp_ns() const {
+  const int64_t steady = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::steady_clock::now().time_since_epoch())
+                             .count();
+  if (source_timestamp_ns <= 0 || source_timestamp_ns == DDS_TIME_INVALID) return steady;
+  return source_timestamp_ns - (dds_time() - steady);
+}
 
 Writer::~Writer() {
   if (writer_ > 0) dds_delete(writer_);

@@ -77,7 +77,18 @@ struct Sample {
   std::string_view bytes;
   int64_t source_timestamp_ns = 0;
   std::shared_ptr<const void> hold;  ///< keeps `bytes` alive
+  /// The source timestamp on tether's clock (steady, as tether::now_ns()): the wall-clock
+  /// time converted by the wall-steady offset of now, so that it compares with capture
+  /// stamps taken here; the steady time now when the sample has no source timestamp.
+  int64_t steady_stamp_ns() const;
 };
+
+/// The packet stamp of a received message: its header.stamp where its form has a header
+/// (Ros2Header::has_stamp; a non-zero stamp from a decoder that does not set it counts too),
+/// else the sample's source timestamp on tether's clock (Twist has no header).
+inline int64_t message_stamp(const Sample& s, bool has_stamp, int64_t header_stamp_ns) {
+  return has_stamp || header_stamp_ns != 0 ? header_stamp_ns : s.steady_stamp_ns();
+}
 
 class Reader {
  public:

@@ -1,6 +1,7 @@
 // ros2_subscriber: a source that reads a ROS 2 topic and sends each message, decoded by the
-// Ros2Codec of its type, stamped with its header.stamp. A sample that does not decode is
-// dropped and counted, never the end of the graph.
+// Ros2Codec of its type, stamped with its header.stamp (a form without a header: the DDS
+// source timestamp on tether's clock, else the arrival time). A sample that does not decode
+// is dropped and counted, never the end of the graph.
 #include <spdlog/spdlog.h>
 #include <tether/plugin.hpp>
 
@@ -14,7 +15,7 @@ class Ros2Subscriber : public Node {
   void declare(Spec& s) override {
     ensure_messages_registered();
     s.doc("Receives a ROS 2 topic over Cyclone DDS and sends its messages (stamped with "
-          "header.stamp).");
+          "header.stamp; without a header, with the DDS source timestamp).");
     ep_.declare(s);
     s.param("type", &type_, std::string(), "ROS type of the topic, e.g. geometry_msgs/msg/Twist")
         .required();
@@ -90,8 +91,9 @@ class Ros2Subscriber : public Node {
         drop(ctx, "the decoder returned nothing", s.bytes.size());
         continue;
       }
-      ctx.set_stamp(h.stamp_ns);
-      ctx.forward(out_, p.restamped(h.stamp_ns, seq_++));
+      const int64_t stamp = message_stamp(s, h.has_stamp, h.stamp_ns);
+      ctx.set_stamp(stamp);
+      ctx.forward(out_, p.restamped(stamp, seq_++));
     }
     const uint64_t lost = reader_->lost();
     if (lost > lost_) {

@@ -4,6 +4,7 @@
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -315,6 +316,63 @@ TEST(Ros2Dds, BadSamplesAreDroppedCountedAndTheGraphGoesOn) {
   EXPECT_NE(result.stats_table().find("dropped_samples"), std::string::npos) << result.stats_table();
 }
 
+// A form without a header (Twist) is stamped with the sample's DDS source timestamp, moved
+// onto tether's steady clock, not 0: latency and the Kalman filter need a real stamp.
+TEST(Ros2Dds, HeaderlessFormsAreStampedWithTheSourceTimestamp) {
+  load_plugins();
+  const int dom = test_domain();
+  const std::string out = scratch_path("headerless.hex"), stamps = scratch_path("headerless.stamps");
+  const std::string yaml =
+      "nodes:\n"
+      "  sub: {plugin: ros2_subscriber, params: {topic: /tether_test/headerless, type: geometry_msgs/msg/Twist, domain: " +
+      std::to_string(dom) + "}}\n"
+      "  sink: {plugin: ros2_test_sink, params: {path: " + out + ", stamps_path: " + stamps +
+      ", ros_type: geometry_msgs/msg/Twist}}\n"
+      "edges:\n  - sub.out -> sink.in\n";
+  tether::Diagnostics diags;
+  auto desc = tether::load_graph_string(yaml, "headerless", diags);
+  auto g = tether::build_graph(desc, tether::PluginRegistry::global(), diags);
+  ASSERT_TRUE(g) << diags.format();
+  tether::Runtime rt(*g);
+  tether::RunResult result;
+  std::thread run([&] { result = rt.run(tether::RunOptions{}); });
+
+  RawPeer peer(dom);
+  const dds_entity_t w = peer.writer(peer.topic("rt/tether_test/headerless", "geometry_msgs::msg::dds_::Twist_"), true);
+  ASSERT_TRUE(wait_until([&] { return RawPeer::matched(w); }));
+  const tether::Ros2Codec* twist = ros2_test::form("VelocityCommand", "geometry_msgs/msg/Twist");
+  ASSERT_TRUE(twist);
+  tether::VelocityCommand v;
+  v.linear = 0.5;
+  const std::string sample = twist->encode(ros2_test::packet(v), {}, {});
+  // First a sample whose source timestamp is 5 s ago (as a writer's clock may say), then one
+  // written now.
+  ddsi_serdata* old = make_raw_cdr_serdata(peer.types.at(w), sample);
+  old->timestamp.v = dds_time() - DDS_SECS(5);
+  ASSERT_GE(dds_forwardcdr(w, old), 0);
+  ASSERT_TRUE(peer.write(w, sample));
+  const bool arrived = wait_until([&] { return lines_of(stamps).size() >= 2; });
+  rt.request_stop();
+  run.join();
+  ASSERT_TRUE(arrived);
+  EXPECT_TRUE(result.ok) << result.error;
+  const auto lines = lines_of(stamps);
+  ASSERT_EQ(lines.size(), 2u);
+  std::vector<double> age_s;  // arrival - stamp, both on tether's clock
+  for (const auto& l : lines) {
+    std::istringstream in(l);
+    int64_t stamp = 0, arrival = 0;
+    in >> stamp >> arrival;
+    EXPECT_NE(stamp, 0) << l;
+    age_s.push_back((arrival - stamp) / 1e9);
+  }
+  // Wide bounds (a loaded machine): what matters is the clock and the 5 s, not the latency.
+  EXPECT_GT(age_s[0], 4.0) << lines[0];
+  EXPECT_LT(age_s[0], 9.0) << lines[0];
+  EXPECT_GE(age_s[1], -0.5) << lines[1];
+  EXPECT_LT(age_s[1], 4.0) << lines[1];
+}
+
 TEST(Ros2Nodes, CheckTimeErrorsNameTheNodeParameterAndWhatIsAllowed) {
   load_plugins();
   auto check = [](const std::string& yaml) {
@@ -516,6 +574,12 @@ TEST(Ros2Cli, ListShowsTopicsAndTypesLikeRos2TopicList) {
   ASSERT_EQ(lines.size(), 2u) << slurp(echo_out);
   EXPECT_NE(lines[0].find("0.75"), std::string::npos) << lines[0];
   EXPECT_NE(lines[0].find("-0.5"), std::string::npos) << lines[0];
+  // Twist has no header: echo stamps it as ros2_subscriber does (source timestamp), not 0.
+  const auto j = nlohmann::json::parse(lines[0]);
+  EXPECT_GT(j.at("timestamp").at("sec").get<int64_t>() * 1000000000 +
+                j.at("timestamp").at("nsec").get<int64_t>(),
+            0)
+      << lines[0];
 }
 
 }  // namespace

@@ -78,20 +78,26 @@ class TestSink : public tether::Node {
     s.param("path", &path_, std::string(), "output file");
     s.param("ros_type", &ros_type_, std::string(), "ROS type to encode as");
     s.param("frame_id", &frame_id_, std::string(), "header.frame_id");
+    s.param("stamps_path", &stamps_path_, std::string(),
+            "also write each packet's stamp (ns) and tether::now_ns() at arrival to this file");
   }
-  void start(const tether::Params&) override { out_.open(path_, std::ios::app); }
+  void start(const tether::Params&) override {
+    out_.open(path_, std::ios::app);
+    if (!stamps_path_.empty()) stamps_.open(stamps_path_, std::ios::app);
+  }
   void process(tether::Context& ctx) override {
     const tether::Packet& p = ctx.packet(in_);
     const tether::MessageType* mt = tether::MessageRegistry::global().find(p.type());
     const tether::Ros2Codec* f = mt ? mt->ros2_form(ros_type_) : nullptr;
     if (!f || !f->encode) throw std::runtime_error(std::string("no ROS form for ") + p.type());
+    if (stamps_.is_open()) stamps_ << p.stamp_ns << " " << tether::now_ns() << std::endl;
     out_ << hex(f->encode(p, tether::Ros2Header{p.stamp_ns, frame_id_}, {})) << std::endl;
   }
 
  private:
   tether::Input<tether::Any> in_;
-  std::string path_, ros_type_, frame_id_;
-  std::ofstream out_;
+  std::string path_, ros_type_, frame_id_, stamps_path_;
+  std::ofstream out_, stamps_;
 };
 
 class TestTick : public tether::Node {
