@@ -44,7 +44,9 @@ std::map<std::string, TopicInfo> discover(const std::shared_ptr<Domain>& d, doub
     void* samples[N] = {nullptr};
     dds_sample_info_t infos[N];
     for (;;) {
-      const dds_return_t n = dds_read(r, samples, infos, N, N);
+      // take, not read: read hands the same samples back again and again, so a domain with
+      // N or more endpoints would never end the loop. These readers are ours alone.
+      const dds_return_t n = dds_take(r, samples, infos, N, N);
       if (n <= 0) break;
       for (int i = 0; i < n; ++i) {
         const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
@@ -55,7 +57,6 @@ std::map<std::string, TopicInfo> discover(const std::shared_ptr<Domain>& d, doub
         (r == pub ? t.writers : t.readers)++;
       }
       dds_return_loan(r, samples, n);
-      if (n < N) break;
     }
   }
   dds_delete(pub);

@@ -582,4 +582,24 @@ TEST(Ros2Cli, ListShowsTopicsAndTypesLikeRos2TopicList) {
       << lines[0];
 }
 
+// More endpoints than one read of the built-in topics returns (64): the list still ends and
+// counts every one (read instead of take handed the same 64 back for ever).
+TEST(Ros2Cli, ListEndsOnADomainWithManyEndpoints) {
+  const int dom = test_domain();
+  RawPeer peer(dom);
+  ASSERT_GT(peer.pp, 0);
+  const dds_entity_t t = peer.topic("rt/tether_test/many", "geometry_msgs::msg::dds_::Twist_");
+  for (int i = 0; i < 70; ++i) ASSERT_GT(peer.writer(t, true), 0) << i;
+  const std::string out = scratch_path("list_many.out");
+  const std::string cmd = "timeout 60 " + std::string(TETHER_BINARY_DIR) +
+                          "/bin/tether ros2 list --count --wait 3 --domain " + std::to_string(dom) +
+                          " >" + out + " 2>/dev/null";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc)) << rc;
+  EXPECT_EQ(WEXITSTATUS(rc), 0) << "124: did not end\n" << slurp(out);
+  EXPECT_NE(slurp(out).find("/tether_test/many [geometry_msgs/msg/Twist] 70 writer(s), 0 reader(s)\n"),
+            std::string::npos)
+      << slurp(out);
+}
+
 }  // namespace
