@@ -162,6 +162,12 @@ class McapRecorder : public Node {
         throw std::runtime_error("input in" + std::to_string(i) + " (topic '" + topic(i) +
                                  "'): " + e.what());
       }
+      // A form that sends nothing for this message (Detection2D of an absent Target under
+      // absent: skip) gives no bytes: no empty record, which no reader could decode.
+      if (data.empty()) {
+        ctx.count("skipped_messages");
+        continue;
+      }
       const auto t = static_cast<uint64_t>(pkt.stamp_ns);
       writer_->write_message(static_cast<uint16_t>(channel_[i]),
                              static_cast<uint32_t>(pkt.seq), t, t, data);

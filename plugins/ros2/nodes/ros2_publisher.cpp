@@ -1,5 +1,7 @@
 // ros2_publisher: sends what arrives on `in` as a ROS 2 topic, in the CDR its type's Ros2Codec
-// makes (header.stamp = the packet's capture stamp, header.frame_id = `frame_id`).
+// makes (header.stamp = the packet's capture stamp, header.frame_id = `frame_id`), with the
+// codec options of its parameters (absent, image_format, jpeg_quality, png_level,
+// child_frame_id).
 #include <spdlog/spdlog.h>
 #include <tether/plugin.hpp>
 
@@ -23,6 +25,20 @@ class Ros2Publisher : public Node {
             "ROS type to send as, for a tether type with several (VelocityCommand: "
             "geometry_msgs/msg/Twist or TwistStamped); empty: the type's default");
     s.param("frame_id", &frame_id_, std::string(), "header.frame_id of the messages sent");
+    // What the codecs take (CodecOptions keys of framework/msgs/src/ros2_*.cpp).
+    s.param("absent", &absent_, std::string("empty"),
+            "a Target that is not present (vision_msgs/msg/Detection2D): empty sends a "
+            "detection with an empty results list, skip sends nothing")
+        .choices({"empty", "skip"});
+    s.param("image_format", &image_format_, std::string("jpeg"),
+            "sensor_msgs/msg/CompressedImage (type:): jpeg or png; a raw "
+            "sensor_msgs/msg/Image is sent as it is")
+        .choices({"jpeg", "png"});
+    s.param("jpeg_quality", &jpeg_quality_, 90, "JPEG quality of a CompressedImage (1..100)")
+        .range(1, 100);
+    s.param("png_level", &png_level_, 1, "PNG zlib level of a CompressedImage (0..9)").range(0, 9);
+    s.param("child_frame_id", &child_frame_id_, std::string("base_link"),
+            "nav_msgs/msg/Odometry: child_frame_id, the frame its twist is in");
     s.param("wait_for_subscriber", &wait_s_, 0.0,
             "seconds to wait at start (or at the first message) for a subscriber to match, so "
             "that a receiver already running gets the first messages; 0: do not wait")
@@ -52,6 +68,11 @@ class Ros2Publisher : public Node {
   }
 
   void start(const Params&) override {
+    options_ = {{"absent", absent_},
+                {"image_format", image_format_},
+                {"jpeg_quality", std::to_string(jpeg_quality_)},
+                {"png_level", std::to_string(png_level_)},
+                {"child_frame_id", child_frame_id_}};
     domain_ = Domain::get(resolve_domain(static_cast<int>(ep_.domain)));
     if (!type_.empty()) {
       // The ROS type is known: the writer exists before the first message, so subscribers
@@ -91,13 +112,22 @@ class Ros2Publisher : public Node {
     }
     std::string sample;
     try {
-      sample = form->encode(p, Ros2Header{p.stamp_ns, frame_id_}, {});
+      sample = form->encode(p, Ros2Header{p.stamp_ns, frame_id_}, options_);
     } catch (const std::exception& e) {
       drop(ctx, std::string("could not encode a ") + p.type() + ": " + e.what());
       return;
     }
-    if (!writer_->write(std::move(sample))) drop(ctx, "DDS refused the sample: " + writer_->error());
-    else ctx.count("sent");
+    // The form sends nothing for this message (a Target not present with absent: skip): no
+    // sample, not an empty one, which no ROS node could read.
+    if (sample.empty()) {
+      ctx.count("skipped_messages");
+      return;
+    }
+    if (!writer_->write(std::move(sample))) {
+      drop(ctx, "DDS refused the sample: " + writer_->error());
+      return;
+    }
+    ctx.count("sent");
   }
 
   void stop() override {
@@ -123,6 +153,9 @@ class Ros2Publisher : public Node {
   Input<Any> in_;
   EndpointParams ep_;
   std::string type_, frame_id_, ros_type_;
+  std::string absent_, image_format_, child_frame_id_;
+  int64_t jpeg_quality_ = 90, png_level_ = 1;
+  CodecOptions options_;
   double wait_s_ = 0;
   std::shared_ptr<Domain> domain_;
   std::unique_ptr<Writer> writer_;

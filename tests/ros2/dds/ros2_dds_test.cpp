@@ -410,6 +410,97 @@ TEST(Ros2Nodes, CheckTimeErrorsNameTheNodeParameterAndWhatIsAllowed) {
   EXPECT_NE(e.find("DepthImage, which is not sent as geometry_msgs/msg/Twist"), std::string::npos) << e;
 }
 
+// ros2_publisher hands its codec parameters to the codecs: image_format for a
+// CompressedImage, child_frame_id for an Odometry, and absent: skip sends no Detection2D for
+// a Target that is not present (counted), where an empty sample would have gone out before.
+TEST(Ros2Nodes, PublisherPassesCodecOptionsAndSkipsWhatSendsNothing) {
+  load_plugins();
+  const int dom = test_domain();
+  auto make = [](const std::string& name) {
+    for (const auto& c : ros2_test::cases())
+      if (c.name == name) return c;
+    ADD_FAILURE() << "no case " << name;
+    return ros2_test::Case{};
+  };
+  struct Stream {
+    std::string case_name, tether_type, ros_type, topic, params;
+    dds_entity_t reader = 0;
+    std::vector<std::string> got;
+  };
+  std::vector<Stream> streams{
+      {"image_bgr8", "Image", "sensor_msgs/msg/CompressedImage", "/tether_test/opt_img",
+       "image_format: png"},
+      {"detection_absent", "Target", "vision_msgs/msg/Detection2D", "/tether_test/opt_det",
+       "absent: skip"},
+      {"odometry", "OdometryPose", "nav_msgs/msg/Odometry", "/tether_test/opt_odo",
+       "child_frame_id: base_footprint"}};
+  RawPeer peer(dom);
+  std::string yaml = "nodes:\n", edges;
+  for (size_t i = 0; i < streams.size(); ++i) {
+    Stream& st = streams[i];
+    const ros2_test::Case c = make(st.case_name);
+    ASSERT_TRUE(c.make);
+    // The source's sample: the type's plain form (its decoder gives the source's packet).
+    const tether::MessageType* mt = tether::MessageRegistry::global().find(st.tether_type);
+    ASSERT_TRUE(mt);
+    const tether::Ros2Codec* plain = mt->default_ros2_out();
+    const std::string sample = plain->encode(c.make(), {ros2_test::kStamp, c.frame}, {});
+    const std::string k = std::to_string(i);
+    yaml += "  src" + k + ": {plugin: ros2_test_source, params: {ros_type: " + plain->ros_type +
+            ", as: " + st.tether_type + ", cdr_hex: " + hex(sample) + ", count: 3, period_s: 0.01}}\n";
+    yaml += "  pub" + k + ": {plugin: ros2_publisher, params: {topic: " + st.topic + ", type: " +
+            st.ros_type + ", domain: " + std::to_string(dom) + ", wait_for_subscriber: 10, " +
+            st.params + "}}\n";
+    edges += "  - src" + k + ".out -> pub" + k + ".in\n";
+    st.reader = peer.reader(peer.topic(dds_topic_name(st.topic), dds_type_name(st.ros_type)), true);
+    ASSERT_GT(st.reader, 0);
+  }
+  yaml += "edges:\n" + edges;
+  tether::Diagnostics diags;
+  auto desc = tether::load_graph_string(yaml, "options", diags);
+  auto g = tether::build_graph(desc, tether::PluginRegistry::global(), diags);
+  ASSERT_TRUE(g) << diags.format();
+  tether::Runtime rt(*g);
+  const tether::RunResult result = rt.run(tether::RunOptions{});
+  EXPECT_TRUE(result.ok) << result.error;
+  auto take_all = [&] {
+    for (auto& st : streams) {
+      ddsi_serdata* buf[8];
+      dds_sample_info_t si[8];
+      const int n = dds_takecdr(st.reader, buf, 8, si, DDS_ANY_STATE);
+      for (int i = 0; i < n; ++i) {
+        if (si[i].valid_data) st.got.emplace_back(raw_cdr_bytes(buf[i]));
+        ddsi_serdata_unref(buf[i]);
+      }
+    }
+    return streams[0].got.size() >= 3 && streams[2].got.size() >= 3;
+  };
+  EXPECT_TRUE(wait_until(take_all));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  take_all();
+  // CompressedImage as PNG (compressed_image_transport's format string), each a whole image.
+  ASSERT_EQ(streams[0].got.size(), 3u);
+  for (const auto& b : streams[0].got) {
+    EXPECT_NE(b.find("bgr8; png compressed bgr8"), std::string::npos);
+    EXPECT_NE(b.find("\x89PNG"), std::string::npos);
+  }
+  // No Detection2D at all, and each skipped one counted.
+  EXPECT_TRUE(streams[1].got.empty()) << streams[1].got.size() << " sent";
+  uint64_t skipped = 0, sent_det = 0;
+  for (const auto& n : result.nodes)
+    if (n.name == "pub1") {
+      if (n.counters.count("skipped_messages")) skipped = n.counters.at("skipped_messages");
+      if (n.counters.count("sent")) sent_det = n.counters.at("sent");
+    }
+  EXPECT_EQ(skipped, 3u);
+  EXPECT_EQ(sent_det, 0u);
+  ASSERT_EQ(streams[2].got.size(), 3u);
+  for (const auto& b : streams[2].got) {
+    EXPECT_NE(b.find("base_footprint"), std::string::npos);
+    EXPECT_EQ(b.find("base_link"), std::string::npos);
+  }
+}
+
 // --- two tether processes, every mapping ---
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
