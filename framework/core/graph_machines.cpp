@@ -88,7 +88,8 @@ std::vector<MachineLink> machine_links(const Graph& g) {
     l.edges.push_back(static_cast<int>(i));
     if (std::find(l.to_machines.begin(), l.to_machines.end(), to_m) == l.to_machines.end())
       l.to_machines.push_back(to_m);
-    // The strictest of the edges decides: block -> reliable (nothing dropped on the way),
+    // The strictest of the edges decides: block -> reliable keep-all holding at most depth
+    // (nothing dropped on the way; a slow reader makes the writer wait),
     // drop-oldest -> reliable keep-last N (a late reader loses the oldest, as the queue
     // would), keep-latest -> best effort keep-last 1 (only the newest matters).
     if (e.desc.policy == QueuePolicy::Block) l.policy = QueuePolicy::Block;
@@ -230,6 +231,9 @@ std::unique_ptr<Graph> build_machine_graph(const GraphDesc& desc, const Graph& w
     n.params["type"] = ConfigValue(l.ros_type);
     n.params["qos"] = ConfigValue(l.qos);
     n.params["depth"] = ConfigValue(std::to_string(l.depth));
+    // block: reliable KEEP_ALL holding at most `depth`, so a slow reader makes the
+    // publisher's write wait (keep-last would overwrite what is not read yet).
+    if (l.policy == QueuePolicy::Block) n.params["history"] = ConfigValue(std::string("keep_all"));
     // Each machine's process is a ROS node of its own in `ros2 node list`.
     n.params["ros_node"] = ConfigValue("tether_" + whole.name + "_" + machine);
     for (const auto& [k, v] : n.params) n.param_locations[k] = n.where;

@@ -49,12 +49,22 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 QosPtr make_qos(const Qos& q) {
   QosPtr qos(dds_create_qos());
   dds_qset_writer_data_lifecycle(qos.get(), false);
-  dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, q.depth);
+  if (q.keep_all) {
+    // Reliable KEEP_ALL with at most `depth` samples held: a reader with `depth` unread
+    // samples accepts no more (they are not acknowledged and come again), so the writer's
+    // unacknowledged samples pile up and its write waits: the push-back of a block edge.
+    const int32_t limit = q.depth > 0 ? q.depth : DDS_LENGTH_UNLIMITED;
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_resource_limits(qos.get(), limit, DDS_LENGTH_UNLIMITED, limit);
+  } else {
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, q.depth);
+  }
   dds_qset_reliability(qos.get(), q.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        q.reliable ? DDS_INFINITY : 0);
   if (q.transient_local) {
     dds_qset_durability(qos.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
-    dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, q.depth, DDS_LENGTH_UNLIMITED,
+    dds_qset_durability_service(qos.get(), 0, q.keep_all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+                                q.keep_all ? 0 : q.depth, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   } else {
     dds_qset_durability(qos.get(), DDS_DURABILITY_VOLATILE);
@@ -601,6 +611,10 @@ bool Writer::write(std::string&& sample) {
     return false;
   }
   return true;
+}
+
+bool Writer::wait_for_acks(int64_t timeout_ns) {
+  return dds_wait_for_acks(writer_, timeout_ns) == DDS_RETCODE_OK;
 }
 
 uint32_t Writer::matched() const {

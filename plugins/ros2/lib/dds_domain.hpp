@@ -59,6 +59,10 @@ class Writer {
   dds_entity_t handle() const { return writer_; }
   /// Readers matched now.
   uint32_t matched() const;
+  /// Waits up to `timeout_ns` until every matched reliable reader has acknowledged all that
+  /// was written (a reader with no room acknowledges only once it has taken some); true when
+  /// they have.
+  bool wait_for_acks(int64_t timeout_ns);
   std::string error() const { return error_; }
 
  private:

@@ -69,9 +69,11 @@ std::string ros_type_name(const std::string& dds_type) {
 }
 
 std::string Qos::describe() const {
+  const std::string history =
+      !keep_all ? "keep-last " + std::to_string(depth)
+                : depth > 0 ? "keep-all (at most " + std::to_string(depth) + " held)" : "keep-all";
   return std::string(reliable ? "reliable" : "best effort") + ", " +
-         (transient_local ? "transient-local" : "volatile") + ", keep-last " +
-         std::to_string(depth);
+         (transient_local ? "transient-local" : "volatile") + ", " + history;
 }
 
 const std::vector<std::string>& qos_profile_names() {
@@ -79,9 +81,10 @@ const std::vector<std::string>& qos_profile_names() {
   return names;
 }
 
-Qos qos_profile(const std::string& name, int depth, bool transient_local) {
+Qos qos_profile(const std::string& name, int depth, bool transient_local, bool keep_all) {
   Qos q;
   q.transient_local = transient_local;
+  q.keep_all = keep_all;
   if (name == "default") {
     q.reliable = true;
     q.depth = 10;

@@ -24,16 +24,21 @@ std::string ros_type_name(const std::string& dds_type);
 struct Qos {
   bool reliable = true;
   bool transient_local = false;
-  int depth = 10;  ///< keep-last depth
-  /// "reliable, volatile, keep-last 10".
+  /// KEEP_ALL history: nothing unread is overwritten. With `reliable` a reader whose history
+  /// holds `depth` unread samples takes no more, so the writer waits (a "block" edge).
+  bool keep_all = false;
+  int depth = 10;  ///< keep-last depth; with keep_all the most samples held (0: no limit)
+  /// "reliable, volatile, keep-last 10", "reliable, volatile, keep-all (at most 4 held)".
   std::string describe() const;
 };
 
 /// The profiles of the `qos` parameter: default (reliable, volatile, keep-last 10),
 /// sensor_data (best effort, volatile, keep-last 5), reliable and best_effort (keep-last
-/// `depth`); `depth` <= 0 keeps the profile's depth. Throws std::invalid_argument for another
+/// `depth`); `depth` <= 0 keeps the profile's depth. `keep_all`: KEEP_ALL history instead,
+/// at most `depth` samples held (resource limits). Throws std::invalid_argument for another
 /// name.
-Qos qos_profile(const std::string& name, int depth, bool transient_local = false);
+Qos qos_profile(const std::string& name, int depth, bool transient_local = false,
+                bool keep_all = false);
 const std::vector<std::string>& qos_profile_names();
 
 /// "" when a writer offering `writer` and a reader asking for `reader` match, else the

@@ -21,6 +21,11 @@ void EndpointParams::declare(Spec& s) {
   s.param("durability", &durability, std::string("volatile"),
           "volatile (ROS default) or transient_local (late joiners get the last `depth` messages)")
       .choices({"volatile", "transient_local"});
+  s.param("history", &history, std::string("keep_last"),
+          "keep_last (ROS default: the newest `depth` are kept, older unread ones are "
+          "overwritten) or keep_all (with reliable: nothing is overwritten; a reader holding "
+          "`depth` unread samples makes the writer wait, as a block edge does)")
+      .choices({"keep_last", "keep_all"});
   s.param("domain", &domain, -1, "ROS domain id; -1: $ROS_DOMAIN_ID, else 0").range(-1, 232);
   s.param("ros_node", &ros_node, std::string(),
           "ROS node name this endpoint is listed under in `ros2 node list` "

@@ -13,13 +13,16 @@ namespace tether::ros2 {
 
 /// The parameters of a ROS 2 endpoint node, bound to its fields.
 struct EndpointParams {
-  std::string topic, qos = "default", durability = "volatile", ros_node;
+  std::string topic, qos = "default", durability = "volatile", history = "keep_last", ros_node;
   int64_t depth = 0, domain = -1;
 
-  /// Declares topic, qos, depth, durability, domain, ros_node; throws std::invalid_argument
+  /// Declares topic, qos, depth, durability, history, domain, ros_node; throws std::invalid_argument
   /// (a graph error at the node) for a topic that is not a ROS name.
   void declare(Spec& s);
-  Qos qos_value() const { return qos_profile(qos, static_cast<int>(depth), durability == "transient_local"); }
+  Qos qos_value() const {
+    return qos_profile(qos, static_cast<int>(depth), durability == "transient_local",
+                       history == "keep_all");
+  }
   Owner owner(const std::string& tether_node) const {
     return Owner{tether_node, ros_node.empty() ? default_ros_node_name() : sanitize_node_name(ros_node)};
   }

@@ -74,6 +74,8 @@ class Ros2Publisher : public Node {
                 {"png_level", std::to_string(png_level_)},
                 {"child_frame_id", child_frame_id_}};
     domain_ = Domain::get(resolve_domain(static_cast<int>(ep_.domain)));
+    const Qos q = ep_.qos_value();
+    block_ = q.keep_all && q.reliable;
     if (!type_.empty()) {
       // The ROS type is known: the writer exists before the first message, so subscribers
       // match while the graph starts.
@@ -131,6 +133,13 @@ class Ros2Publisher : public Node {
   }
 
   void stop() override {
+    // history keep_all (a block edge): a reader holding `depth` unread samples takes no
+    // more until its node takes some, so what it has not acknowledged yet is sent before the
+    // writer goes (a deleted writer's unacknowledged samples are lost; Cyclone lingers 1 s).
+    if (writer_ && block_ && !writer_->wait_for_acks(30'000'000'000LL))
+      spdlog::warn("ros2_publisher on {}: a reader did not acknowledge the last samples within "
+                   "30 s; they may be lost",
+                   ep_.topic_name());
     writer_.reset();
     domain_.reset();
   }
@@ -160,6 +169,7 @@ class Ros2Publisher : public Node {
   std::shared_ptr<Domain> domain_;
   std::unique_ptr<Writer> writer_;
   bool logged_ = false, named_ = false;
+  bool block_ = false;  ///< reliable keep_all: nothing is dropped, so wait for acks at stop
 };
 
 }  // namespace

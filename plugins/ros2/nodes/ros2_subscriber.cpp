@@ -101,9 +101,17 @@ class Ros2Subscriber : public Node {
       lost_ = lost;
     }
     if (end_with_publisher_) {
-      // Matched before, none now, and nothing left to take: the sender is gone.
-      if (!samples_.empty() || reader_->matched() > 0) had_publisher_ = true;
-      else if (had_publisher_) ctx.finish();
+      // Matched before, none now, and nothing taken in the round after that was seen (what
+      // arrived before the writer went is taken first): the sender is gone.
+      if (reader_->matched() > 0) {
+        had_publisher_ = true;
+        publisher_gone_ = false;
+      } else if (had_publisher_ && samples_.empty() && publisher_gone_) {
+        ctx.finish();
+      } else if (had_publisher_) {
+        publisher_gone_ = true;
+      }
+      if (!samples_.empty()) had_publisher_ = true;
     }
   }
 
@@ -131,7 +139,7 @@ class Ros2Subscriber : public Node {
   std::vector<Sample> samples_;
   uint64_t seq_ = 0, lost_ = 0;
   bool logged_ = false, named_ = false;
-  bool end_with_publisher_ = false, had_publisher_ = false;
+  bool end_with_publisher_ = false, had_publisher_ = false, publisher_gone_ = false;
 };
 
 }  // namespace

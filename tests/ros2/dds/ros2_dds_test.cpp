@@ -619,6 +619,43 @@ TEST(Ros2Processes, TwoTetherProcessesExchangeEveryMappedType) {
   EXPECT_EQ(slurp(recv_log).find("dropped_samples"), std::string::npos) << slurp(recv_log);
 }
 
+// A block edge between machines loses nothing: a fast source on one process, a slow sink on
+// the other. Over reliable keep-last the reader's history overwrote what the slow side had not
+// taken yet; over reliable KEEP_ALL holding at most `depth` the publisher's write waits.
+TEST(Ros2Processes, BlockEdgeAcrossMachinesLosesNothing) {
+  load_plugins();
+  const int dom = test_domain();
+  const tether::Ros2Codec* stamped = ros2_test::form("VelocityCommand", "geometry_msgs/msg/TwistStamped");
+  ASSERT_TRUE(stamped);
+  tether::VelocityCommand v;
+  v.linear = 0.25;
+  const std::string sample = stamped->encode(ros2_test::packet(v), {ros2_test::kStamp, "base"}, {});
+  const int kCount = 300;
+  const std::string out = scratch_path("block.hex"), graph = scratch_path("block.yaml");
+  std::remove(out.c_str());
+  tether_test::spit(graph,
+                    "machines: [robot, laptop]\n"
+                    "nodes:\n"
+                    "  src: {plugin: ros2_test_source, machine: robot, params: {ros_type: "
+                    "geometry_msgs/msg/TwistStamped, as: VelocityCommand, cdr_hex: " + hex(sample) +
+                        ", count: " + std::to_string(kCount) + ", period_s: 0}}\n"
+                    "  sink: {plugin: ros2_test_sink, machine: laptop, params: {path: " + out +
+                        ", ros_type: geometry_msgs/msg/Twist, delay_s: 0.005}}\n"
+                    "edges:\n"
+                    "  - {from: src.out, to: sink.in, policy: block, depth: 2}\n");
+  // The bridge nodes take the domain from ROS_DOMAIN_ID, which the processes inherit.
+  setenv("ROS_DOMAIN_ID", std::to_string(dom).c_str(), 1);
+  const std::string tether = std::string(TETHER_BINARY_DIR) + "/bin/tether";
+  const std::string laptop_log = scratch_path("block_laptop.log"), robot_log = scratch_path("block_robot.log");
+  const pid_t laptop = spawn({tether, "run", graph, "--machine", "laptop", "--stats"}, laptop_log);
+  const pid_t robot = spawn({tether, "run", graph, "--machine", "robot", "--stats"}, robot_log);
+  EXPECT_EQ(wait_exit(robot, 120), 0) << slurp(robot_log);
+  EXPECT_EQ(wait_exit(laptop, 60), 0) << slurp(laptop_log);  // ends with the robot's writer
+  unsetenv("ROS_DOMAIN_ID");
+  EXPECT_EQ(lines_of(out).size(), static_cast<size_t>(kCount)) << slurp(laptop_log);
+  EXPECT_EQ(slurp(laptop_log).find("lost_samples"), std::string::npos) << slurp(laptop_log);
+}
+
 TEST(Ros2Cli, ListShowsTopicsAndTypesLikeRos2TopicList) {
   tether::register_framework_messages();
   const int dom = test_domain();

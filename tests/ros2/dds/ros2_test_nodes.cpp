@@ -77,6 +77,7 @@ class TestSink : public tether::Node {
     in_ = s.input<tether::Any>("in", "anything with a ROS 2 form");
     s.param("path", &path_, std::string(), "output file");
     s.param("ros_type", &ros_type_, std::string(), "ROS type to encode as");
+    s.param("delay_s", &delay_s_, 0.0, "seconds to spend on each message (a slow consumer)");
     s.param("frame_id", &frame_id_, std::string(), "header.frame_id");
     s.param("stamps_path", &stamps_path_, std::string(),
             "also write each packet's stamp (ns) and tether::now_ns() at arrival to this file");
@@ -92,9 +93,11 @@ class TestSink : public tether::Node {
     if (!f || !f->encode) throw std::runtime_error(std::string("no ROS form for ") + p.type());
     if (stamps_.is_open()) stamps_ << p.stamp_ns << " " << tether::now_ns() << std::endl;
     out_ << hex(f->encode(p, tether::Ros2Header{p.stamp_ns, frame_id_}, {})) << std::endl;
+    if (delay_s_ > 0) ctx.sleep_until(tether::now_ns() + static_cast<int64_t>(delay_s_ * 1e9));
   }
 
  private:
+  double delay_s_ = 0;
   tether::Input<tether::Any> in_;
   std::string path_, ros_type_, frame_id_, stamps_path_;
   std::ofstream out_, stamps_;
