@@ -262,6 +262,62 @@ TEST(Schemas, SonarScanRoundTripsAndMatchesItsSchema) {
   EXPECT_THROW(to_json(s, 9), CodecError);
 }
 
+// CameraInfo (a sensor_msgs/msg/CameraInfo stream) has a JSON form, so `tether ros2 echo` and
+// a JSON log of a camera_info topic work: exact both ways, what the schema requires, and bad
+// fields named.
+TEST(Schemas, CameraInfoRoundTripsAndMatchesItsSchema) {
+  tether::register_framework_messages();
+  tether::CameraInfo c;
+  c.width = 640;
+  c.height = 480;
+  c.fx = 525.5;
+  c.fy = 0.1 + 0.2;  // not a short decimal: exact in shortest form
+  c.cx = 319.75;
+  c.cy = std::nan("");
+  c.distortion = {0.1, -0.25, 0.001, 0.002, 0.05};
+  c.frame_id = "camera_optical";
+  const json j = to_json(c, 1234567890123);
+  const json schema = json::parse(schema_text("tether.CameraInfo"));
+  EXPECT_EQ(schema["title"], "tether.CameraInfo");
+  std::set<std::string> required, written;
+  for (const auto& k : schema["required"]) required.insert(k.get<std::string>());
+  for (const auto& [k, v] : j.items()) written.insert(k);
+  EXPECT_EQ(written, required);
+  EXPECT_EQ(j["cy"], "NaN");
+  const auto p = tether::Packet::of(std::make_shared<const tether::CameraInfo>(c), 1234567890123);
+  EXPECT_TRUE(is_recordable("CameraInfo"));
+  EXPECT_EQ(channel_encoding("CameraInfo", {}).schema_name, "tether.CameraInfo");
+  const std::string text = encode_packet(p);
+  EXPECT_EQ(text, j.dump());
+  const tether::MessageType* mt = tether::MessageRegistry::global().find("CameraInfo");
+  ASSERT_TRUE(mt && mt->json);
+  const tether::Packet back = mt->json->decode(text, 1234567890123);
+  const auto b = back.as<tether::CameraInfo>();
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->width, 640);
+  EXPECT_EQ(b->height, 480);
+  EXPECT_EQ(b->fx, c.fx);
+  EXPECT_EQ(b->fy, c.fy);
+  EXPECT_EQ(b->cx, c.cx);
+  EXPECT_TRUE(std::isnan(b->cy));
+  EXPECT_EQ(b->distortion, c.distortion);
+  EXPECT_EQ(b->frame_id, "camera_optical");
+  json bad = j;
+  bad.erase("fx");
+  try {
+    mt->json->decode(bad.dump(), 0);
+    ADD_FAILURE() << "a CameraInfo without fx decoded";
+  } catch (const tether::CodecError& e) {
+    EXPECT_NE(std::string(e.what()).find("'fx'"), std::string::npos) << e.what();
+  }
+  bad = j;
+  bad["distortion"] = "none";
+  EXPECT_THROW(mt->json->decode(bad.dump(), 0), tether::CodecError);
+  bad = j;
+  bad["width"] = -1;
+  EXPECT_THROW(mt->json->decode(bad.dump(), 0), tether::CodecError);
+}
+
 // The framework's types are in the message registry with their JSON forms; what the recorder
 // writes is what the codecs give, byte for byte.
 TEST(Registry, EveryFrameworkTypeHasAJsonForm) {

@@ -83,6 +83,8 @@ void register_framework_json(MessageRegistry& registry) {
   add_plain<FollowerState>(registry, msgs::follower_state_from_json);
   add_plain<Path2D>(registry, msgs::path_from_json);
   add_plain<SonarScan>(registry, msgs::sonar_scan_from_json);
+  // sensor_msgs/msg/CameraInfo's tether type: echoed and recorded as JSON like the rest.
+  add_plain<CameraInfo>(registry, msgs::camera_info_from_json);
 }
 
 }  // namespace tether

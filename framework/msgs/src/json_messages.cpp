@@ -208,6 +208,41 @@ PanTiltCommand pan_tilt_from_json(const json& j) {
   return m;
 }
 
+json to_json(const CameraInfo& m, int64_t stamp_ns) {
+  json d = json::array();
+  for (double v : m.distortion) d.push_back(num(v));
+  return {{"timestamp", time_to_json(stamp_ns)},
+          {"frame_id", m.frame_id},
+          {"width", m.width},
+          {"height", m.height},
+          {"fx", num(m.fx)},
+          {"fy", num(m.fy)},
+          {"cx", num(m.cx)},
+          {"cy", num(m.cy)},
+          {"distortion", d}};
+}
+
+CameraInfo camera_info_from_json(const json& j) {
+  CameraInfo m;
+  const json& frame = field(j, "frame_id");
+  if (!frame.is_string()) throw CodecError("field 'frame_id' is not a string");
+  m.frame_id = frame.get<std::string>();
+  const int64_t w = get_int(j, "width"), h = get_int(j, "height");
+  if (w < 0 || h < 0 || w > std::numeric_limits<int>::max() || h > std::numeric_limits<int>::max())
+    throw CodecError("camera size " + std::to_string(w) + "x" + std::to_string(h) +
+                     " is out of range");
+  m.width = static_cast<int>(w);
+  m.height = static_cast<int>(h);
+  m.fx = get_num(j, "fx");
+  m.fy = get_num(j, "fy");
+  m.cx = get_num(j, "cx");
+  m.cy = get_num(j, "cy");
+  const json& d = field(j, "distortion");
+  if (!d.is_array()) throw CodecError("field 'distortion' is not an array");
+  for (const json& v : d) m.distortion.push_back(as_num(v, "an element of 'distortion'"));
+  return m;
+}
+
 json to_json(const OdometryPose& m, int64_t stamp_ns) {
   // A rotation about z by theta: q = (0, 0, sin(theta/2), cos(theta/2)).
   char theta[32];

@@ -38,6 +38,9 @@ nlohmann::json to_json(const FollowerState& m, int64_t stamp_ns);
 nlohmann::json to_json(const Path2D& m, int64_t stamp_ns);
 /// One object per transducer: range, pose, updated (arrays of equal length are required).
 nlohmann::json to_json(const SonarScan& m, int64_t stamp_ns);
+/// tether.CameraInfo: the intrinsics as tether holds them (width, height, fx, fy, cx, cy,
+/// the plumb-bob distortion, frame_id), exactly.
+nlohmann::json to_json(const CameraInfo& m, int64_t stamp_ns);
 
 /// Each throws CodecError naming the missing or mistyped field. Logs written before
 /// GroundTruth had its own stream hold `truth` and `has_truth` in their Targets; they are read
@@ -53,6 +56,7 @@ OdometryPose odometry_from_json(const nlohmann::json& j);
 FollowerState follower_state_from_json(const nlohmann::json& j);
 Path2D path_from_json(const nlohmann::json& j);
 SonarScan sonar_scan_from_json(const nlohmann::json& j);
+CameraInfo camera_info_from_json(const nlohmann::json& j);
 
 enum class ImageFormat { Jpeg, Png, Raw };
 /// "jpeg" (or "jpg"), "png" or "raw"; throws std::invalid_argument otherwise.
