@@ -12,7 +12,8 @@ endif()
 
 add_library(tether_ros2 SHARED lib/raw_cdr_type.cpp lib/ros_names.cpp lib/dds_domain.cpp)
 target_include_directories(tether_ros2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(tether_ros2 PUBLIC CycloneDDS::ddsc PRIVATE spdlog::spdlog fmt::fmt)
+# tether::msgs for tether/cdr.hpp (ros_discovery_info is read and written with its XCDR1 codec).
+target_link_libraries(tether_ros2 PUBLIC CycloneDDS::ddsc PRIVATE tether::msgs spdlog::spdlog fmt::fmt)
 set_target_properties(tether_ros2 PROPERTIES VERSION ${PROJECT_VERSION}
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 install(TARGETS tether_ros2 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,4 +1,4 @@
-# ROS 2 forms of the framework's messages (framework/msgs/src/cdr.* and ros2_*.cpp): the CDR
+# ROS 2 forms of the framework's messages (tether/cdr.hpp, src/cdr.cpp and ros2_*.cpp): the CDR
 # reader and writer, every mapping both ways, bad samples, and the bytes against
 # @foxglove/rosmsg2-serialization (npm installs package-lock.json into <build>/ros2-npm).
 set(ros2_msgs_src ${PROJECT_SOURCE_DIR}/framework/msgs/src)

@@ -1,7 +1,7 @@
-// The XCDR1 writer and reader (framework/msgs/src/cdr.hpp): alignment counted from the end of
+// The XCDR1 writer and reader (framework/msgs/include/tether/cdr.hpp): alignment counted from the end of
 // the encapsulation header, strings, sequences and arrays, big-endian samples, and the errors
 // for every way a sample can lie.
-#include "cdr.hpp"
+#include <tether/cdr.hpp>
 
 #include <gtest/gtest.h>
 

@@ -12,7 +12,7 @@
 #include <cctype>
 #include <sstream>
 
-#include "cdr.hpp"
+#include <tether/cdr.hpp>
 #include "ros2_cases.hpp"
 
 using namespace ros2_test;

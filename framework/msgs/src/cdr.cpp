@@ -1,4 +1,4 @@
-#include "cdr.hpp"
+#include "tether/cdr.hpp"
 
 #include <fmt/format.h>
 

@@ -10,7 +10,7 @@
 
 #include <tether/message_registry.hpp>
 
-#include "cdr.hpp"
+#include "tether/cdr.hpp"
 #include "ros2_definitions.hpp"
 
 namespace tether::ros2 {

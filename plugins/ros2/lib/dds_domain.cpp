@@ -12,12 +12,14 @@
 #include <stdexcept>
 
 #include "raw_cdr_type.hpp"
+#include "tether/cdr.hpp"
 
 namespace tether::ros2 {
 namespace {
 
 const char* kDiscoveryTopic = "ros_discovery_info";
 const char* kDiscoveryType = "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_";
+const char* kDiscoveryRosType = "rmw_dds_common/msg/ParticipantEntitiesInfo";
 
 std::mutex& node_name_mutex() {
   static std::mutex m;
@@ -102,94 +104,48 @@ const char* policy_name(uint32_t id) {
   }
 }
 
-// --- CDR of ParticipantEntitiesInfo ---
-struct Out {
-  std::string b{'\0', '\x01', '\0', '\0'};
-  void align(size_t n) {
-    while ((b.size() - 4) % n) b.push_back('\0');
-  }
-  void u32(uint32_t v) {
-    align(4);
-    for (int i = 0; i < 4; ++i) b.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-  }
-  void str(const std::string& s) {
-    u32(static_cast<uint32_t>(s.size() + 1));
-    b += s;
-    b.push_back('\0');
-  }
-  void gid(const Gid& g) { b.append(reinterpret_cast<const char*>(g.data()), 16); }
-};
-struct In {
-  std::string_view b;
-  size_t pos = 4;
-  void need(size_t n) {
-    if (n > b.size() || pos > b.size() - n)
-      throw std::runtime_error("ros_discovery_info sample truncated at byte " + std::to_string(pos));
-  }
-  uint32_t u32() {
-    while ((pos - 4) % 4) ++pos;
-    need(4);
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(static_cast<uint8_t>(b[pos + i])) << (8 * i);
-    pos += 4;
-    return v;
-  }
-  std::string str() {
-    const uint32_t n = u32();
-    if (n == 0) throw std::runtime_error("ros_discovery_info: string without its terminating NUL");
-    need(n);
-    std::string s(b.substr(pos, n - 1));
-    pos += n;
-    return s;
-  }
-  Gid gid() {
-    need(16);
-    Gid g;
-    std::memcpy(g.data(), b.data() + pos, 16);
-    pos += 16;
-    return g;
-  }
-  uint32_t count(size_t min_each) {
-    const uint32_t n = u32();
-    if (min_each && n > (b.size() - pos) / min_each)
-      throw std::runtime_error("ros_discovery_info: sequence length " + std::to_string(n) +
-                               " past the end of the sample");
-    return n;
-  }
-};
+}  // namespace
 
+// ParticipantEntitiesInfo in the framework's XCDR1 writer and reader (tether/cdr.hpp), which
+// check every length against the bytes left.
+namespace {
+void write_gid(cdr::Writer& w, const Gid& g) { w.array(g.data(), g.size()); }
+Gid read_gid(cdr::Reader& r, const char* field) {
+  Gid g{};
+  r.array(field, g.data(), g.size());
+  return g;
+}
 }  // namespace
 
 std::string encode_participant_entities(const ParticipantEntities& info) {
-  Out o;
-  o.gid(info.gid);
-  o.u32(static_cast<uint32_t>(info.nodes.size()));
+  cdr::Writer w;
+  write_gid(w, info.gid);
+  w.sequence_length(info.nodes.size());
   for (const auto& n : info.nodes) {
-    o.str(n.ns);
-    o.str(n.name);
-    o.u32(static_cast<uint32_t>(n.readers.size()));
-    for (const auto& g : n.readers) o.gid(g);
-    o.u32(static_cast<uint32_t>(n.writers.size()));
-    for (const auto& g : n.writers) o.gid(g);
+    w.string(n.ns);
+    w.string(n.name);
+    w.sequence_length(n.readers.size());
+    for (const auto& g : n.readers) write_gid(w, g);
+    w.sequence_length(n.writers.size());
+    for (const auto& g : n.writers) write_gid(w, g);
   }
-  return o.b;
+  return w.take();
 }
 
 ParticipantEntities decode_participant_entities(std::string_view sample) {
-  if (sample.size() < 4 || sample[0] != 0 || sample[1] != 1)
-    throw std::runtime_error("ros_discovery_info: not a little-endian XCDR1 sample");
-  In in{sample};
+  cdr::Reader r(sample, kDiscoveryRosType);
   ParticipantEntities info;
-  info.gid = in.gid();
-  const uint32_t nodes = in.count(16);
-  for (uint32_t k = 0; k < nodes; ++k) {
+  info.gid = read_gid(r, "gid.data");
+  // A node is at least two empty strings (4 + 1 bytes each) and two counts.
+  const size_t nodes = r.sequence_length("node_entities_info_seq", 4 * 4);
+  for (size_t k = 0; k < nodes; ++k) {
     NodeEntities n;
-    n.ns = in.str();
-    n.name = in.str();
-    const uint32_t r = in.count(16);
-    for (uint32_t i = 0; i < r; ++i) n.readers.push_back(in.gid());
-    const uint32_t w = in.count(16);
-    for (uint32_t i = 0; i < w; ++i) n.writers.push_back(in.gid());
+    n.ns = r.string("node_entities_info_seq.node_namespace");
+    n.name = r.string("node_entities_info_seq.node_name");
+    const size_t readers = r.sequence_length("node_entities_info_seq.reader_gid_seq", 16);
+    for (size_t i = 0; i < readers; ++i) n.readers.push_back(read_gid(r, "reader_gid_seq.data"));
+    const size_t writers = r.sequence_length("node_entities_info_seq.writer_gid_seq", 16);
+    for (size_t i = 0; i < writers; ++i) n.writers.push_back(read_gid(r, "writer_gid_seq.data"));
     info.nodes.push_back(std::move(n));
   }
   return info;
@@ -319,51 +275,49 @@ dds_entity_t Domain::topic_for(const std::string& dds_topic, const std::string& 
   return t;
 }
 
-std::unique_ptr<Writer> Domain::create_writer(const std::string& ros_topic,
-                                              const std::string& ros_type, const Qos& qos,
-                                              const Owner& owner) {
+// What a writer and a reader of a ROS topic share: the names checked, the topic (one per DDS
+// topic name in this process) and the DDS entity made with the profile's QoS.
+dds_entity_t Domain::create_endpoint(bool writer, const std::string& ros_topic,
+                                     const std::string& ros_type, const Qos& qos,
+                                     const Owner& owner, dds_entity_t* topic,
+                                     const ddsi_sertype** sertype, Gid* gid) {
   const std::string dtype = dds_type_name(ros_type);
   if (dtype.empty()) throw std::runtime_error("'" + ros_type + "' is not a ROS type name (pkg/msg/Name)");
-  std::unique_ptr<Writer> w(new Writer());
-  w->domain_ = shared_from_this();
   const std::string dtopic = dds_topic_name(ros_topic);
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    w->topic_ = topic_for(dtopic, dtype, &w->sertype_);
+    *topic = topic_for(dtopic, dtype, sertype);
   }
   QosPtr q = make_qos(qos);
-  w->writer_ = dds_create_writer(participant_, w->topic_, q.get(), nullptr);
-  if (w->writer_ < 0)
-    throw std::runtime_error("Cyclone DDS refused a writer on " + ros_topic + ": " +
-                             dds_strretcode(w->writer_));
-  w->gid_ = gid_of(w->writer_);
-  add_local(w->gid_, Local{dtopic, ros_topic, ros_type, true, qos, owner, w->writer_});
+  const dds_entity_t e = writer ? dds_create_writer(participant_, *topic, q.get(), nullptr)
+                                : dds_create_reader(participant_, *topic, q.get(), nullptr);
+  if (e < 0)
+    throw std::runtime_error("Cyclone DDS refused a " + std::string(writer ? "writer" : "reader") +
+                             " on " + ros_topic + " (" + qos.describe() + "): " + dds_strretcode(e));
+  *gid = gid_of(e);
+  add_local(*gid, Local{dtopic, ros_topic, ros_type, writer, qos, owner, e});
+  return e;
+}
+
+std::unique_ptr<Writer> Domain::create_writer(const std::string& ros_topic,
+                                              const std::string& ros_type, const Qos& qos,
+                                              const Owner& owner) {
+  std::unique_ptr<Writer> w(new Writer());
+  w->writer_ = create_endpoint(true, ros_topic, ros_type, qos, owner, &w->topic_, &w->sertype_, &w->gid_);
+  w->domain_ = shared_from_this();  // set last: a Writer that failed is not listed to remove
   return w;
 }
 
 std::unique_ptr<Reader> Domain::create_reader(const std::string& ros_topic,
                                               const std::string& ros_type, const Qos& qos,
                                               const Owner& owner) {
-  const std::string dtype = dds_type_name(ros_type);
-  if (dtype.empty()) throw std::runtime_error("'" + ros_type + "' is not a ROS type name (pkg/msg/Name)");
   std::unique_ptr<Reader> r(new Reader());
-  r->domain_ = shared_from_this();
-  const std::string dtopic = dds_topic_name(ros_topic);
   const ddsi_sertype* st = nullptr;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    r->topic_ = topic_for(dtopic, dtype, &st);
-  }
-  QosPtr q = make_qos(qos);
-  r->reader_ = dds_create_reader(participant_, r->topic_, q.get(), nullptr);
-  if (r->reader_ < 0)
-    throw std::runtime_error("Cyclone DDS refused a reader on " + ros_topic + ": " +
-                             dds_strretcode(r->reader_));
+  r->reader_ = create_endpoint(false, ros_topic, ros_type, qos, owner, &r->topic_, &st, &r->gid_);
+  r->domain_ = shared_from_this();
   r->readcond_ = dds_create_readcondition(r->reader_, DDS_ANY_STATE);
   r->waitset_ = dds_create_waitset(participant_);
   dds_waitset_attach(r->waitset_, r->readcond_, r->reader_);
-  r->gid_ = gid_of(r->reader_);
-  add_local(r->gid_, Local{dtopic, ros_topic, ros_type, false, qos, owner, r->reader_});
   return r;
 }
 

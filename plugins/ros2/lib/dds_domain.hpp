@@ -165,6 +165,9 @@ class Domain : public std::enable_shared_from_this<Domain> {
   explicit Domain(int id);
   dds_entity_t topic_for(const std::string& dds_topic, const std::string& dds_type,
                          const ddsi_sertype** sertype);
+  dds_entity_t create_endpoint(bool writer, const std::string& ros_topic,
+                               const std::string& ros_type, const Qos& qos, const Owner& owner,
+                               dds_entity_t* topic, const ddsi_sertype** sertype, Gid* gid);
   void add_local(const Gid& gid, Local l);
   void remove_local(const Gid& gid);
   void publish_discovery();
@@ -209,7 +212,8 @@ struct ParticipantEntities {
   std::vector<NodeEntities> nodes;
 };
 std::string encode_participant_entities(const ParticipantEntities& info);
-/// Throws std::runtime_error for a sample that is not one.
+/// Throws tether::CodecError (a std::runtime_error) naming the field for a sample that is not
+/// one: a truncated sample, a count or string past its end, another encapsulation.
 ParticipantEntities decode_participant_entities(std::string_view sample);
 /// "0110c4e3...".
 std::string gid_hex(const Gid& g);

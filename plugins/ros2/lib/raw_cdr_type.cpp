@@ -64,17 +64,25 @@ uint32_t sd_size(const ddsi_serdata* d) { return static_cast<uint32_t>(raw(d)->s
 
 void sd_free(ddsi_serdata* d) { delete raw(d); }
 
-ddsi_serdata* sd_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind,
-                          const nn_rdata* fragchain, size_t size) {
+// A serdata with room for `size` bytes (its buffer in *buf); null when memory runs out, as
+// Cyclone expects of these callbacks (no exception may cross into C).
+RawSerdata* new_serdata(const ddsi_sertype* type, ddsi_serdata_kind kind, size_t size, char** buf) {
   auto* d = new (std::nothrow) RawSerdata(type, kind);
   if (!d) return nullptr;
-  char* buf = nullptr;
   try {
-    buf = d->allocate(size);
+    *buf = d->allocate(size);
   } catch (...) {
     delete d;
     return nullptr;
   }
+  return d;
+}
+
+ddsi_serdata* sd_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind,
+                          const nn_rdata* fragchain, size_t size) {
+  char* buf = nullptr;
+  RawSerdata* d = new_serdata(type, kind, size, &buf);
+  if (!d) return nullptr;
   // Fragments may overlap; each adds the bytes past what is already there.
   uint32_t off = 0;
   while (fragchain) {
@@ -92,15 +100,9 @@ ddsi_serdata* sd_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind,
 
 ddsi_serdata* sd_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind,
                               ddsrt_msg_iovlen_t niov, const ddsrt_iovec_t* iov, size_t size) {
-  auto* d = new (std::nothrow) RawSerdata(type, kind);
-  if (!d) return nullptr;
   char* buf = nullptr;
-  try {
-    buf = d->allocate(size);
-  } catch (...) {
-    delete d;
-    return nullptr;
-  }
+  RawSerdata* d = new_serdata(type, kind, size, &buf);
+  if (!d) return nullptr;
   size_t off = 0;
   for (ddsrt_msg_iovlen_t i = 0; i < niov && off < size; ++i) {
     const size_t n = std::min<size_t>(iov[i].iov_len, size - off);
@@ -116,17 +118,11 @@ ddsi_serdata* sd_from_keyhash(const ddsi_sertype* type, const ddsi_keyhash*) {
 
 // dds_write with this type: the sample is a std::string_view of the whole serialized sample.
 ddsi_serdata* sd_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, const void* sample) {
-  auto* d = new (std::nothrow) RawSerdata(type, kind);
-  if (!d) return nullptr;
-  if (kind == SDK_DATA && sample) {
-    const auto* bytes = static_cast<const std::string_view*>(sample);
-    try {
-      std::memcpy(d->allocate(bytes->size()), bytes->data(), bytes->size());
-    } catch (...) {
-      delete d;
-      return nullptr;
-    }
-  }
+  if (kind != SDK_DATA || !sample) return new (std::nothrow) RawSerdata(type, kind);
+  const auto* bytes = static_cast<const std::string_view*>(sample);
+  char* buf = nullptr;
+  RawSerdata* d = new_serdata(type, kind, bytes->size(), &buf);
+  if (d) std::memcpy(buf, bytes->data(), bytes->size());
   return d;
 }
 
