@@ -543,12 +543,16 @@ void require_nodes(const GraphDesc& g, size_t errors_before, Diagnostics& diags)
 }
 
 /// The graph's name when the file gives none: its file name without the extension, with
-/// what a ROS name cannot hold turned into '_'.
+/// what a ROS name cannot hold turned into '_' and runs of '_' made one (ROS 2 names have no
+/// "__": a--b.yaml is a_b).
 void default_name(GraphDesc& g) {
   if (!g.name.empty()) return;
-  std::string stem = fs::path(g.file).stem().string();
-  for (auto& c : stem)
+  std::string stem;
+  for (char c : fs::path(g.file).stem().string()) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    if (c == '_' && !stem.empty() && stem.back() == '_') continue;
+    stem += c;
+  }
   if (stem.empty() || std::isdigit(static_cast<unsigned char>(stem[0]))) stem = "g" + stem;
   g.name = stem;
   g.name_where = {g.file, 1, 1};

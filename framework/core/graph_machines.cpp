@@ -49,11 +49,16 @@ std::string where_str(const Location& l) {
   return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
 }
 
-bool ros_token(const std::string& s) {
-  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+/// "" when `s` can be a token of a ROS topic name, else what is wrong with it (ROS 2 names
+/// hold letters, digits and '_', start with a letter or '_', and have no "__").
+std::string ros_token_problem(const std::string& s) {
+  if (s.empty()) return "is empty";
+  if (std::isdigit(static_cast<unsigned char>(s[0]))) return "starts with a digit";
   for (char c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-  return true;
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
+      return std::string("has '") + c + "' (a ROS name holds only letters, digits and '_')";
+  if (s.find("__") != std::string::npos) return "has '__', which ROS 2 names may not contain";
+  return "";
 }
 
 }  // namespace
@@ -158,10 +163,19 @@ void check_machines(const GraphDesc& desc, Graph& g, Diagnostics& diags) {
                                 e.desc.to_node + "." + e.desc.to_port + "' crosses machines " +
                                 "(node '" + a.desc.name + "' on '" + a.desc.machine +
                                 "', node '" + b.desc.name + "' on '" + b.desc.machine + "')";
-      if (!ros_token(a.desc.name) || !ros_token(port)) {
+      // The topic is /tether/<graph>/<node>/<port>: each piece must be a ROS name token.
+      std::string bad;
+      for (const auto& [what, token] :
+           {std::make_pair(std::string("graph name '") + g.name + "'", g.name),
+            std::make_pair("node name '" + a.desc.name + "'", a.desc.name),
+            std::make_pair("port name '" + port + "' (of node '" + a.desc.name + "')", port)}) {
+        const std::string why = ros_token_problem(token);
+        if (!why.empty() && bad.empty()) bad = "its " + what + " " + why;
+      }
+      if (!bad.empty()) {
         diags.error(e.desc.where, label + ", so it goes over DDS as topic " + l.topic +
-                                      ", but a ROS name holds only letters, digits and '_'; " +
-                                      "rename node '" + a.desc.name + "'");
+                                      ", but " + bad + "; rename it (graph: the file's " +
+                                      "name: key)");
       } else if (l.tether_type == "*" || l.tether_type.empty()) {
         diags.error(e.desc.where, label + ", but what it carries is not known before the run " +
                                       "(an output of type *); put a node of a concrete output " +
