@@ -86,7 +86,17 @@ Qos qos_of(const dds_qos_t* qos) {
   if (dds_qget_durability(qos, &dk)) q.transient_local = dk != DDS_DURABILITY_VOLATILE;
   dds_history_kind_t hk;
   int32_t depth;
-  if (dds_qget_history(qos, &hk, &depth)) q.depth = hk == DDS_HISTORY_KEEP_ALL ? 0 : depth;
+  if (dds_qget_history(qos, &hk, &depth)) {
+    q.keep_all = hk == DDS_HISTORY_KEEP_ALL;
+    q.depth = depth;
+    // A KEEP_ALL endpoint's bound is its resource limit (0: none).
+    int32_t max_samples = 0, max_instances = 0, per_instance = 0;
+    if (q.keep_all)
+      q.depth = dds_qget_resource_limits(qos, &max_samples, &max_instances, &per_instance) &&
+                        max_samples > 0
+                    ? max_samples
+                    : 0;
+  }
   return q;
 }
 
@@ -372,18 +382,12 @@ std::vector<std::string> Domain::reports() const {
   return reports_;
 }
 
-void Domain::on_report(std::function<void(const std::string&)> f) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  on_report_ = std::move(f);
-}
-
 void Domain::report(const std::string& key, const std::string& text) {
   // Under mutex_.
   if (reported_[key]) return;
   reported_[key] = true;
   reports_.push_back(text);
   spdlog::warn("ros2: {}", text);
-  if (on_report_) on_report_(text);
 }
 
 void Domain::monitor() {

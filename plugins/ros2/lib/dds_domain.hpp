@@ -137,8 +137,6 @@ class Domain : public std::enable_shared_from_this<Domain> {
 
   /// Mismatches reported so far (each also logged once as a warning).
   std::vector<std::string> reports() const;
-  /// Called with each new report (tests, tools); set before the endpoints it concerns exist.
-  void on_report(std::function<void(const std::string&)> f);
 
   /// The ROS nodes other participants list in ros_discovery_info ("/ns/name"), as
   /// `ros2 node list` shows them.
@@ -197,7 +195,6 @@ class Domain : public std::enable_shared_from_this<Domain> {
   std::map<std::string, bool> reported_;
   std::vector<std::string> reports_;
   std::map<dds_entity_t, uint32_t> status_counts_;
-  std::function<void(const std::string&)> on_report_;
   std::atomic<bool> stop_{false};
   std::thread monitor_;
 };

@@ -272,6 +272,31 @@ TEST(Ros2Dds, QosAndTypeMismatchReportedNamingBothSides) {
   })) << ::testing::PrintToString(d->reports());
 }
 
+// A remote endpoint with KEEP_ALL history is described as keep-all (it read "keep-last 0").
+TEST(Ros2Dds, AKeepAllRemoteIsDescribedAsKeepAll) {
+  EXPECT_EQ(qos_profile("reliable", 4, false, true).describe(),
+            "reliable, volatile, keep-all (at most 4 held)");
+  const int dom = test_domain();
+  auto d = Domain::get(dom);
+  auto r = d->create_reader("/tether_test/qos_all", "geometry_msgs/msg/Twist",
+                            qos_profile("reliable", 0), Owner{"sub_all", "tether_test_graph"});
+  RawPeer peer(dom);
+  dds_qos_t* q = RawPeer::qos(false, false, 1);
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  const dds_entity_t w = dds_create_writer(
+      peer.pp, peer.topic("rt/tether_test/qos_all", "geometry_msgs::msg::dds_::Twist_"), q, nullptr);
+  dds_delete_qos(q);
+  ASSERT_GT(w, 0);
+  EXPECT_TRUE(wait_until([&] {
+    for (const auto& rep : d->reports())
+      if (rep.find("QoS mismatch on /tether_test/qos_all") != std::string::npos &&
+          rep.find("offers best effort, volatile, keep-all (reliability:") != std::string::npos)
+        return true;
+    return false;
+  })) << ::testing::PrintToString(d->reports());
+  for (const auto& rep : d->reports()) EXPECT_EQ(rep.find("keep-last 0"), std::string::npos) << rep;
+}
+
 // A graph: ros2_subscriber -> ros2_test_sink, fed by a raw Cyclone writer.
 TEST(Ros2Dds, BadSamplesAreDroppedCountedAndTheGraphGoesOn) {
   load_plugins();
