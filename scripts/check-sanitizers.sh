@@ -34,10 +34,11 @@ if [ "$which" = ci ]; then
   asan_tests=(framework_test plugin_loader_test faults_test node_faults_test sink_faults_test
               record_file_test record_codec_test record_graph_test record_inputs_test
               record_crash_test fit_track_readers_test fit_track_log_test otb_sequence_test
-              serial_port_test p2os_codec_test p2os_client_test p2os_node_test)
+              serial_port_test p2os_codec_test p2os_client_test p2os_node_test
+              record_chunked_test ros2_cdr_test ros2_codecs_test)
   # (record_mcap_limits_test also runs the CLI, whose build is most of the tree: not here.)
   fuzz_replays=(graph_loader otb_ground_truth track_csv eth_trajectories mcap_reader p2os_stream
-                visca_stream)
+                visca_stream ros2_images ros2_motion ros2_detection ros2_tether_msgs)
   cmake --build build-asan -j "$jobs" --target "${asan_tests[@]}" \
     $(printf 'fuzz_%s_replay ' "${fuzz_replays[@]}") fault_child record_crash_child \
     tether_core_nodes tether_record tether_sinks tether_control tether_p2os

@@ -90,7 +90,8 @@ TEST(Cdr, ReaderTakesBigEndianSamples) {
 }
 
 TEST(Cdr, ReaderAcceptsAnEmptyStringWrittenAsLengthZero) {
-  Reader r(bytes({0, 1, 0, 0, 0, 0, 0, 0}), "test/msg/T");
+  const std::string s = bytes({0, 1, 0, 0, 0, 0, 0, 0});  // a Reader views its sample
+  Reader r(s, "test/msg/T");
   EXPECT_EQ(r.string("s"), "");
 }
 
@@ -108,7 +109,8 @@ TEST(Cdr, WrongEncapsulationIsNamed) {
 }
 
 TEST(Cdr, TruncationNamesOffsetAndField) {
-  Reader r(bytes({0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 9, 9}), "geometry_msgs/msg/Twist");
+  const std::string s = bytes({0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 9, 9});
+  Reader r(s, "geometry_msgs/msg/Twist");
   EXPECT_EQ(r.u64("a"), 1u);
   const std::string e = error_of([&] { r.f64("linear.x"); });
   EXPECT_NE(e.find("geometry_msgs/msg/Twist: truncated at offset 12 reading field 'linear.x' "
@@ -116,7 +118,8 @@ TEST(Cdr, TruncationNamesOffsetAndField) {
             std::string::npos)
       << e;
   // The padding before an aligned field may be what is missing.
-  Reader r2(bytes({0, 1, 0, 0, 1, 0, 0, 0, 9, 9}), "x/msg/Y");
+  const std::string s2 = bytes({0, 1, 0, 0, 1, 0, 0, 0, 9, 9});
+  Reader r2(s2, "x/msg/Y");
   r2.u32("a");
   const std::string e2 = error_of([&] { r2.f64("b"); });
   EXPECT_NE(e2.find("truncated at offset 8 reading field 'b': 4 bytes of alignment padding"),
