@@ -169,8 +169,11 @@ int run_receiver(const Args& a) {
 }
 
 // Raw Cyclone: ddsperf ping of `bytes` at `rate` against a ddsperf pong, on the same domain
-// and config; the median of its per-second round-trip medians, in ms (NaN when not measured).
-double ddsperf_rtt_ms(size_t bytes, double rate, double seconds, int domain, std::string& note) {
+// and config; the median of its per-second latency medians, in ms (NaN when not measured).
+// ddsperf prints half the round trip already (ddsperf.c, process_pong: update_roundtrip with
+// (tnow - source_timestamp) / 2), so this is the one-way time, not the round trip.
+double ddsperf_one_way_ms(size_t bytes, double rate, double seconds, int domain,
+                          std::string& note) {
   const std::string exe = "ddsperf";
   const std::string dur = fmt::format("{:.0f}", std::max(3.0, seconds));
   const std::string pong = fmt::format("{} -i {} -D {} pong >/dev/null 2>&1 &", exe, domain,
@@ -280,9 +283,9 @@ int run_bench(const Args& a, const std::string& self) {
   // its header fields (stamp, frame_id, height, width, encoding, is_bigendian, step).
   const size_t pixels = static_cast<size_t>(w) * h * 3;
   std::string note;
-  const double rtt = a.no_ddsperf ? std::nan("")
-                                  : ddsperf_rtt_ms(pixels, a.rate, std::min(a.seconds, 10.0),
-                                                   domain, note);
+  const double one_way = a.no_ddsperf ? std::nan("")
+                                      : ddsperf_one_way_ms(pixels, a.rate,
+                                                           std::min(a.seconds, 10.0), domain, note);
   if (!note.empty()) spdlog::warn("tether bench ros2: {}", note);
 
   nlohmann::ordered_json j;  // the contract's keys first, in its order
@@ -297,9 +300,9 @@ int run_bench(const Args& a, const std::string& self) {
   j["cpu_percent"] = wall > 0 ? 100.0 * (cpu_sender + cpu_receiver) / wall : 0.0;
   j["qos"] = a.qos;
   j["ddsperf_size"] = pixels;
-  j["ddsperf_rtt_ms_p50"] = rtt;
-  j["ddsperf_one_way_ms"] = rtt / 2;
-  j["p50_over_ddsperf_one_way"] = quantile(lat, 0.5) / (rtt / 2);
+  j["ddsperf_rtt_ms_p50"] = 2 * one_way;
+  j["ddsperf_one_way_ms"] = one_way;
+  j["p50_over_ddsperf_one_way"] = quantile(lat, 0.5) / one_way;
   j["dropped_samples"] = rx.value("dropped_samples", 0);
   std::cout << j.dump() << std::endl;
   return 0;
