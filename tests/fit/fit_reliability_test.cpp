@@ -68,7 +68,9 @@ void expect_refused(const std::string& data, const std::string& message,
   EXPECT_EQ(r.err.find(".cc:"), std::string::npos) << r.err;
 }
 
-// A tether log of simulated detections (the recorder's writer and codec), one Target channel.
+// A tether log of simulated detections (the recorder's writer and codec), one Target channel,
+// unchunked (flush: true, as small logs are written): the cut and flipped-byte cases are about
+// that layout; DamagedChunkedLogFitsOnlyThePartBeforeTheDamage covers chunks.
 std::string write_target_log(const std::string& name, int samples, uint64_t seed = 4) {
   CvSimulation sim;
   sim.samples = samples;
@@ -76,7 +78,9 @@ std::string write_target_log(const std::string& name, int samples, uint64_t seed
   sim.seed = seed;
   const TrackSet data = simulate_cv(sim);
   const std::string path = scratch_path(name);
-  rec::McapWriter w(path);
+  rec::McapWriterOptions unchunked;
+  unchunked.flush_each_message = true;
+  rec::McapWriter w(path, unchunked);
   const uint16_t schema =
       w.add_schema("tether.Target", "jsonschema", msgs::schema_text("tether.Target"));
   const uint16_t det = w.add_channel(schema, "det.target", "json", {{"tether_type", "Target"}});
