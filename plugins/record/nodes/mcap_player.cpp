@@ -333,7 +333,7 @@ class McapPlayer : public Node {
       if (b.ros2) {
         Ros2Header h;
         pkt = b.ros2->decode(data, &h);
-        stamp = h.stamp_ns != 0 ? h.stamp_ns : stamp;
+        if (h.has_stamp) stamp = h.stamp_ns;
       } else {
         pkt = decode_packet(b.type, data, static_cast<int64_t>(item.ref.log_time));
       }
