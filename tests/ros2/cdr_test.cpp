@@ -2,6 +2,7 @@
 // the encapsulation header, strings, sequences and arrays, big-endian samples, and the errors
 // for every way a sample can lie.
 #include <tether/cdr.hpp>
+#include "error_of.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,20 +20,6 @@ std::string bytes(std::initializer_list<int> v) {
   return s;
 }
 
-// The message of the CodecError `f` throws, or a failure.
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const CodecError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not a CodecError: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "no error";
-  return "";
-}
 
 }  // namespace
 

@@ -14,6 +14,7 @@
 
 #include <tether/cdr.hpp>
 #include "ros2_cases.hpp"
+#include "error_of.hpp"
 
 using namespace ros2_test;
 using tether::CodecError;
@@ -22,19 +23,6 @@ namespace {
 
 const std::string kSource = TETHER_SOURCE_DIR;
 
-template <class F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const CodecError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not a CodecError: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "no error";
-  return "";
-}
 
 #define EXPECT_ERROR(expr, text)                                        \
   do {                                                                  \
